@@ -1,0 +1,117 @@
+"""Command line: ``calstudy eig`` and ``calstudy bench``.
+
+``calstudy eig MODEL [--set KEY=VALUE]... [--format table|json]`` prints the
+eigenvalues of the linearised model at the given parameters (SI units). The
+JSON form is a contract read by other tools (``shared/CONTRACTS.md``)::
+
+    {"model": str, "parameters": {KEY: float},
+     "eigenvalues": [{"growth_rate": σ (1/s), "frequency_hz": f,
+                      "damping_ratio": ζ, "condition_number": κ}, ...]}
+
+with one entry per eigenvalue with ``Im λ >= 0``, in ascending frequency.
+Refused input exits with status 2 and a message naming the key and value.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+
+from . import __version__
+from .eigen import eigenanalysis
+from .linearization import linearize
+from .models import MODELS, get_model
+from .parameters import ParameterError, parse_assignment
+
+__all__ = ["main"]
+
+
+def _keys_help() -> str:
+    lines = ["parameter keys (SI units) per model:"]
+    for name, model in MODELS.items():
+        lines.append(f"\n  {name}  [{model.title}]")
+        p = model.parameters()
+        for spec in model.specs:
+            lines.append(f"    {spec.key:<8} [{spec.unit}]  {spec.description}; default {p[spec.key]:.6g}")
+    return "\n".join(lines)
+
+
+def _eig(args: argparse.Namespace) -> int:
+    model = get_model(args.model)
+    overrides = dict(parse_assignment(a) for a in args.set)
+    p = model.parameters(overrides)
+    result = eigenanalysis(linearize(model, p))
+    rows = result.table()
+    if args.format == "json":
+        payload = {
+            "model": model.name,
+            "parameters": p.as_floats(),
+            "eigenvalues": rows,
+            "regime": model.regime(p),
+            "calstudy_version": __version__,
+        }
+        print(json.dumps(payload, indent=2))
+        return 0
+    print(f"{model.name}: {model.title}")
+    for roller, regime in model.regime(p).items():
+        print(f"  {roller}: {regime}")
+    print(f"{'growth rate σ [1/s]':>22} {'frequency [Hz]':>16} {'damping ratio':>15} {'condition':>11}")
+    for row in rows:
+        sigma, freq, zeta, cond = (row[k] for k in ("growth_rate", "frequency_hz", "damping_ratio", "condition_number"))
+        print(f"{sigma:>22.6e} {freq:>16.6f} {zeta:>15.6e} {cond:>11.3g}")
+    unstable = [r for r in rows if r["growth_rate"] > 0]
+    print(f"{'UNSTABLE' if unstable else 'stable'}: {len(unstable)} eigenvalue(s) with σ > 0")
+    return 0
+
+
+def _bench(args: argparse.Namespace) -> int:
+    from .bench import run_benchmarks
+
+    figures = run_benchmarks(points=args.points, quick=args.quick)
+    if args.format == "json":
+        print(json.dumps(figures, indent=2))
+    else:
+        for key, value in figures.items():
+            print(f"{key:<28} {value:.6g}" if isinstance(value, float) else f"{key:<28} {value}")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of ``calstudy``."""
+    parser = argparse.ArgumentParser(prog="calstudy", description="Self-excited vibrations of paper calenders.")
+    parser.add_argument("--version", action="version", version=f"calstudy {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True)
+    eig = sub.add_parser(
+        "eig",
+        help="eigenvalues of a linearised model",
+        description="Eigenvalues of the linearised equations of motion (Eq. (23)) at the steady state.",
+        epilog=_keys_help(),
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    eig.add_argument("model", choices=list(MODELS), metavar="MODEL", help=f"one of: {', '.join(MODELS)}")
+    eig.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override a parameter (SI units)")
+    eig.add_argument("--format", choices=["table", "json"], default="table")
+    eig.set_defaults(func=_eig)
+    bench = sub.add_parser("bench", help="speed of the linear stage and of the nip-force evaluation")
+    bench.add_argument("--format", choices=["table", "json"], default="table")
+    bench.add_argument("--points", type=int, default=2000, help="grid points for the linear-stage figures")
+    bench.add_argument("--quick", action="store_true", help="fewer repetitions (for tests)")
+    bench.set_defaults(func=_bench)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point; returns the exit status."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args))
+    except ParameterError as exc:
+        print(f"calstudy: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,203 @@
+"""Contact forces of one roller face in the nip, summed over the nip.
+
+Every model's nip force on a roller has the same structure in the frame of
+the line of centres (``n`` towards the roller, ``t`` along the paper's travel):
+
+    F = P n + T t,    P = ∫ F_bn ds,    T = ∫ τ(s) ds   (0 <= s <= s_hat)
+
+* ``F_bn = k_by (h1 - h(s))`` is the compressive line load of the paper
+  (Sec. 2's bedding law; Sec. 3's printed ``-k_by (h - h0)`` is an erratum).
+* Coulomb slip (Eqs. (6), (19)): with ``N = F_bn / (cos β ± µ sin β)`` the
+  normal and friction forces sum to ``P n + T t`` with
+  ``τ = F_bn (sin β ∓ µ cos β)/(cos β ± µ sin β)``, upper sign where the
+  roller drives the paper (*a*), lower sign where it is driven (*p*).
+* Sticking (Eqs. (27), (28a)): ``τ = k_bx u(s)`` with the shear
+  ``u = r (sin β - sin β_hat) + v (β_hat - β)/Ω``.
+
+The integrals are taken in ``s`` (measure ``ds = r cos β dβ``, see the errata
+for Eq. (21)) with Gauss–Legendre rules on the pieces between the nip exit,
+the sticking point and the nip entry.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .geometry import cap_depth
+from .quadrature import DEFAULT_NODES, gauss_legendre
+
+__all__ = [
+    "FaceForce",
+    "bedding_line_load",
+    "friction_tangent_ratio",
+    "slip_face_force",
+    "stick_face_force",
+    "sticking_point",
+]
+
+
+@dataclass(frozen=True)
+class FaceForce:
+    """Nip force on one roller in the nip frame: ``P n + T t``.
+
+    Attributes
+    ----------
+    normal
+        ``P``, the resultant along the line of centres (N), pushing the roller
+        away from the paper.
+    tangential
+        ``T``, the resultant along the paper's travel (N).
+    s_stick
+        Position of the point of vanishing relative velocity, clipped to the
+        nip: ``0`` means the roller is driven by the paper over the whole nip
+        (no active region), ``s_hat`` means it drives the paper over the whole
+        nip. ``nan`` for the sticking models (no slip at all).
+    """
+
+    normal: np.ndarray
+    tangential: np.ndarray
+    s_stick: np.ndarray
+
+
+def bedding_line_load(
+    kby: np.ndarray | float,
+    compression: np.ndarray | float,
+    r1: np.ndarray | float,
+    r2: np.ndarray | float | None,
+    s: np.ndarray,
+) -> np.ndarray:
+    """``F_bn(s) = k_by (h1 - h(s))`` (N/m), zero where the paper is not compressed.
+
+    ``compression = h1 - h_min``; ``h(s) - h_min`` is the cap depth of each
+    roller (Eq. (1) with one roller on the flat paper, Eq. (14) with two).
+    """
+    comp = np.asarray(compression)[..., None]
+    depth = cap_depth(np.asarray(r1)[..., None], s)
+    if r2 is not None:
+        depth = depth + cap_depth(np.asarray(r2)[..., None], s)
+    return np.asarray(kby)[..., None] * np.maximum(comp - depth, 0.0)
+
+
+def friction_tangent_ratio(sin_beta: np.ndarray, cos_beta: np.ndarray, mu: np.ndarray | float, active: bool) -> np.ndarray:
+    """``(sin β ∓ µ cos β)/(cos β ± µ sin β)``: tangential per normal line load.
+
+    Upper signs (``active=True``) where the roller drives the paper (Eq. (6a),
+    (19a)); lower signs where it is driven by the paper (Eq. (6b), (19b)).
+    """
+    sign = 1.0 if active else -1.0
+    return (sin_beta - sign * mu * cos_beta) / (cos_beta + sign * mu * sin_beta)
+
+
+def sticking_point(cos_beta_stick: np.ndarray, r: np.ndarray | float, s_hat: np.ndarray) -> np.ndarray:
+    """Nip coordinate of the point of vanishing relative velocity, clipped to ``[0, s_hat]``.
+
+    ``cos_beta_stick`` solves the sticking condition (Eq. (5) for one roller,
+    Eq. (18) for two): the roller's surface speed along the paper,
+    ``Ω r cos β`` plus the centre's velocity, equals ``v``. Values ``>= 1``
+    have no solution with the roller faster than the paper anywhere: the
+    roller is driven over the whole nip (returns 0). Values below
+    ``cos β_hat`` (including negative ones) mean it is faster everywhere
+    (returns ``s_hat``).
+    """
+    c = np.asarray(cos_beta_stick, dtype=float)
+    r = np.asarray(r, dtype=float)
+    cos_hat = np.sqrt(np.maximum(1.0 - np.square(s_hat / r), 0.0))
+    inside = r * np.sqrt(np.clip(1.0 - np.square(c), 0.0, None))
+    return np.where(c >= 1.0, 0.0, np.where(c <= cos_hat, s_hat, np.minimum(inside, s_hat)))
+
+
+def _two_pieces(split: np.ndarray, s_hat: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    s_a, w_a = gauss_legendre(0.0, split, n)
+    s_p, w_p = gauss_legendre(split, s_hat, n)
+    return s_a, w_a, s_p, w_p
+
+
+def slip_face_force(
+    *,
+    kby: np.ndarray | float,
+    mu: np.ndarray | float,
+    r: np.ndarray | float,
+    r_other: np.ndarray | float | None,
+    compression: np.ndarray,
+    s_hat: np.ndarray,
+    cos_beta_stick: np.ndarray,
+    nodes: int = DEFAULT_NODES,
+) -> FaceForce:
+    """Nip force on a roller face in Coulomb slip (Eqs. (6)–(7), (19)–(21)).
+
+    Parameters
+    ----------
+    kby, mu
+        Bedding coefficient ``k_by`` and friction coefficient ``µ``.
+    r, r_other
+        Radius of this roller and of the opposite one (``None``: flat paper
+        on a foundation, Sec. 2).
+    compression, s_hat
+        ``h1 - h_min`` and the nip length, from :mod:`calstudy.geometry`.
+    cos_beta_stick
+        Right-hand side of the sticking condition, see :func:`sticking_point`.
+    nodes
+        Gauss–Legendre nodes per piece.
+    """
+    s_st = sticking_point(cos_beta_stick, r, s_hat)
+    s_a, w_a, s_p, w_p = _two_pieces(s_st, s_hat, nodes)
+    rr = np.asarray(r)[..., None]
+    load_a = bedding_line_load(kby, compression, r, r_other, s_a)
+    load_p = bedding_line_load(kby, compression, r, r_other, s_p)
+    sin_a = s_a / rr
+    sin_p = s_p / rr
+    cos_a = np.sqrt(1.0 - np.square(sin_a))
+    cos_p = np.sqrt(1.0 - np.square(sin_p))
+    mu_ = np.asarray(mu)[..., None]
+    normal = np.sum(w_a * load_a, axis=-1) + np.sum(w_p * load_p, axis=-1)
+    tangential = np.sum(w_a * load_a * friction_tangent_ratio(sin_a, cos_a, mu_, True), axis=-1) + np.sum(
+        w_p * load_p * friction_tangent_ratio(sin_p, cos_p, mu_, False), axis=-1
+    )
+    return FaceForce(normal=normal, tangential=tangential, s_stick=s_st)
+
+
+def _beta_minus_sin(beta: np.ndarray) -> np.ndarray:
+    """``β - sin β`` without cancellation for small β (Taylor series below 0.1 rad)."""
+    b2 = np.square(beta)
+    series = beta * b2 / 6.0 * (1.0 - b2 / 20.0 * (1.0 - b2 / 42.0 * (1.0 - b2 / 72.0 * (1.0 - b2 / 110.0))))
+    return np.where(np.abs(beta) < 0.1, series, beta - np.sin(beta))
+
+
+def stick_face_force(
+    *,
+    kby: np.ndarray | float,
+    kbx: np.ndarray | float,
+    r: np.ndarray | float,
+    r_other: np.ndarray | float | None,
+    compression: np.ndarray,
+    s_hat: np.ndarray,
+    v: np.ndarray | float,
+    spin: np.ndarray | float,
+    nodes: int = DEFAULT_NODES,
+) -> FaceForce:
+    """Nip force on a roller face to which the paper sticks (Eqs. (26)–(28)).
+
+    The paper's face is sheared along the paper by
+    ``u = r (sin β - sin β_hat) + v (β_hat - β)/Ω`` (Eq. (27)), i.e. by the
+    difference between the distance its mid-surface base point travels
+    (``v`` times the transit time ``(β_hat - β)/Ω``) and the distance the
+    roller point it sticks to travels; ``k_bx u`` acts on the roller along
+    ``t``. There is no sticking point to split at: one rule of ``2 nodes``
+    points covers the nip.
+    """
+    rr = np.asarray(r)[..., None]
+    s, w = gauss_legendre(0.0, s_hat, 2 * nodes)
+    load = bedding_line_load(kby, compression, r, r_other, s)
+    beta = np.arcsin(s / rr)
+    beta_hat = np.arcsin(np.asarray(s_hat)[..., None] / rr)
+    # u = r (sin β - sin β̂) + (v/Ω)(β̂ - β), rearranged so that the near-cancellation
+    # at v ≈ Ω r (rolling without slip) is done analytically:
+    # u = (v/Ω - r)(β̂ - β) + r [(β̂ - sin β̂) - (β - sin β)]
+    lead = (np.asarray(v) / np.asarray(spin))[..., None] - rr
+    shear = lead * (beta_hat - beta) + rr * (_beta_minus_sin(beta_hat) - _beta_minus_sin(beta))
+    normal = np.sum(w * load, axis=-1)
+    tangential = np.asarray(kbx) * np.sum(w * shear, axis=-1)
+    tangential = np.where(np.asarray(compression) > 0.0, tangential, 0.0)
+    return FaceForce(normal=normal, tangential=tangential, s_stick=np.full(np.shape(normal), np.nan))

@@ -1,0 +1,98 @@
+"""NetCDF4 datasets with units and provenance, written atomically.
+
+Every dataset calstudy writes carries ``units`` and ``long_name`` on every
+variable and coordinate (CF style) and the global attributes
+``calstudy_version``, ``config_sha256``, ``history`` and the versions of the
+packages that produced it. Complex values are not allowed (NetCDF4 has no
+complex type): store real and imaginary parts as separate variables.
+
+A failed write leaves no file behind: the dataset goes to a temporary file
+in the target directory first and is renamed into place.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import sys
+import tempfile
+from collections.abc import Mapping
+from importlib.metadata import PackageNotFoundError, version
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from .. import __version__
+
+__all__ = ["PACKAGES", "add_provenance", "check_cf", "config_sha256", "package_versions", "read_dataset", "write_dataset"]
+
+PACKAGES = ("numpy", "scipy", "xarray", "netCDF4", "matplotlib", "rerun-sdk", "snakemake")
+
+
+def package_versions() -> dict[str, str]:
+    """Versions of the packages behind a result."""
+    out = {"python": sys.version.split()[0]}
+    for name in PACKAGES:
+        try:
+            out[name] = version(name)
+        except PackageNotFoundError:
+            out[name] = "not installed"
+    return out
+
+
+def config_sha256(config: Mapping[str, Any]) -> str:
+    """SHA-256 of a configuration mapping in canonical JSON form."""
+    text = json.dumps(config, sort_keys=True, separators=(",", ":"), default=str)
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def check_cf(ds: xr.Dataset) -> None:
+    """Raise ``ValueError`` naming every variable or coordinate without ``units``/``long_name``, or complex."""
+    missing = []
+    for name, var in list(ds.data_vars.items()) + list(ds.coords.items()):
+        for attr in ("units", "long_name"):
+            if attr not in var.attrs:
+                missing.append(f"{name}: no {attr}")
+        if np.iscomplexobj(var.values):
+            missing.append(f"{name}: complex values (store real and imaginary parts)")
+    if missing:
+        raise ValueError("dataset is not CF-complete: " + "; ".join(missing))
+
+
+def add_provenance(ds: xr.Dataset, *, config_hash: str, history: str) -> xr.Dataset:
+    """Copy of ``ds`` with the global provenance attributes set."""
+    out = ds.copy()
+    out.attrs.update(
+        calstudy_version=__version__,
+        config_sha256=config_hash,
+        history=history,
+        package_versions=json.dumps(package_versions(), sort_keys=True),
+        Conventions="CF-1.10",
+    )
+    return out
+
+
+def write_dataset(ds: xr.Dataset, path: str | os.PathLike[str], *, config_hash: str, history: str) -> Path:
+    """Check, stamp with provenance and write ``ds`` to ``path`` (NetCDF4) atomically."""
+    check_cf(ds)
+    out = add_provenance(ds, config_hash=config_hash, history=history)
+    target = Path(path)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+    os.close(fd)
+    try:
+        out.to_netcdf(tmp, format="NETCDF4", engine="netcdf4")
+        os.replace(tmp, target)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return target
+
+
+def read_dataset(path: str | os.PathLike[str]) -> xr.Dataset:
+    """Read a dataset fully into memory (the file is closed on return)."""
+    with xr.open_dataset(path, engine="netcdf4") as ds:
+        return ds.load()

@@ -61,8 +61,10 @@ def _eig(args: argparse.Namespace) -> int:
     for row in rows:
         sigma, freq, zeta, cond = (row[k] for k in ("growth_rate", "frequency_hz", "damping_ratio", "condition_number"))
         print(f"{sigma:>22.6e} {freq:>16.6f} {zeta:>15.6e} {cond:>11.3g}")
-    unstable = [r for r in rows if r["growth_rate"] > 0]
-    print(f"{'UNSTABLE' if unstable else 'stable'}: {len(unstable)} eigenvalue(s) with σ > 0")
+    unstable = [r for r in rows if r["growth_rate"] > r["growth_rate_tolerance"]]
+    marginal = [r for r in rows if abs(r["growth_rate"]) <= r["growth_rate_tolerance"]]
+    verdict = "UNSTABLE" if unstable else ("marginally stable" if marginal else "stable")
+    print(f"{verdict}: {len(unstable)} eigenvalue(s) with σ > 0, {len(marginal)} with σ = 0 within round-off (100 ε κ |λ|)")
     return 0
 
 

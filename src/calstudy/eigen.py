@@ -31,15 +31,16 @@ import scipy.linalg
 
 from .linearization import LinearSystem
 
-__all__ = ["Eigenanalysis", "eigenanalysis", "ordered_eigenvalues"]
+__all__ = ["Eigenanalysis", "eigenanalysis", "ordered_eigenvalues", "roundoff_tolerance"]
 
 
 @dataclass(frozen=True)
 class Eigenanalysis:
     """Eigenvalues and eigenvectors of a linear system (one point or a grid).
 
-    Eigenvalues are ordered per point: first those with ``Im λ >= 0`` in
-    ascending frequency, then the rest (the complex conjugates) likewise.
+    Eigenvalues are ordered per point: first one representative per mode
+    (``Im λ > 0``; for a real pair the larger) in ascending frequency, then
+    the partners (complex conjugates, smaller real eigenvalues).
 
     Attributes
     ----------
@@ -68,6 +69,16 @@ class Eigenanalysis:
         return self.eigenvalues.real
 
     @property
+    def growth_rate_tolerance(self) -> np.ndarray:
+        """Round-off bound on ``σ``: ``100 ε κ |λ|`` (1/s).
+
+        A growth rate smaller in magnitude is zero to working precision (e.g.
+        the undamped models, whose eigenvalues are exactly imaginary): neither
+        stable nor unstable but marginal.
+        """
+        return roundoff_tolerance(self.eigenvalues, self.condition)
+
+    @property
     def frequency_hz(self) -> np.ndarray:
         """``Im λ / 2π`` (Hz)."""
         return self.eigenvalues.imag / (2.0 * np.pi)
@@ -79,7 +90,7 @@ class Eigenanalysis:
 
     @property
     def positive(self) -> np.ndarray:
-        """Index of the ``n`` eigenvalues with ``Im λ >= 0`` (the first ``n`` after ordering)."""
+        """Index of the ``n`` mode representatives (``Im λ > 0``, or the larger of a real pair)."""
         return np.arange(len(self.system.dofs))
 
     @property
@@ -88,32 +99,82 @@ class Eigenanalysis:
         return self.right[..., : len(self.system.dofs), :]
 
     def table(self) -> list[dict[str, float]]:
-        """One row per eigenvalue with ``Im λ >= 0`` in ascending frequency (single point)."""
+        """One row per eigenvalue with ``Im λ >= 0`` in ascending frequency (single point).
+
+        Real eigenvalues (overdamped or diverging modes) are listed each, with frequency 0.
+        """
         if self.eigenvalues.ndim != 1:
             raise ValueError("table() needs a single parameter point")
-        return [
+        rows = [
             {
                 "growth_rate": float(self.growth_rate[i]),
                 "frequency_hz": float(self.frequency_hz[i]),
                 "damping_ratio": float(self.damping_ratio[i]),
                 "condition_number": float(self.condition[i]),
+                "growth_rate_tolerance": float(self.growth_rate_tolerance[i]),
             }
             for i in range(len(self.eigenvalues))
             if self.eigenvalues[i].imag >= 0.0
         ]
+        return sorted(rows, key=lambda r: (r["frequency_hz"], -r["growth_rate"]))
+
+
+def roundoff_tolerance(eigenvalues: np.ndarray, condition: np.ndarray) -> np.ndarray:
+    """``100 ε κ |λ|``: growth rates below this are zero to working precision."""
+    return 100.0 * np.finfo(float).eps * condition * np.abs(eigenvalues)
 
 
 def ordered_eigenvalues(lam: np.ndarray) -> np.ndarray:
-    """Index that orders each row: ``Im >= 0`` first, each group by ``|Im|`` then ``Re``."""
-    key_group = (lam.imag < 0).astype(float)
-    # lexsort: last key is primary
-    return np.lexsort((lam.real, np.abs(lam.imag), key_group), axis=-1)
+    """Index that orders each row: one representative per mode first, then the partners.
+
+    A mode is a conjugate pair ``σ ± iω`` (represented by ``Im λ > 0``) or, past
+    a divergence (``ω`` → 0), a pair of real eigenvalues (represented by the
+    larger one). Representatives come first, by ``|Im λ|`` then ``Re λ``.
+    """
+    real = lam.imag == 0.0  # LAPACK returns exact zeros for the real eigenvalues of a real pencil
+    # rank of each real eigenvalue among the row's real eigenvalues, largest first
+    re_key = np.where(real, -lam.real, np.inf)
+    rank = np.argsort(np.argsort(re_key, axis=-1), axis=-1)
+    n_real = real.sum(axis=-1, keepdims=True)
+    representative = (lam.imag > 0) | (real & (rank < n_real // 2))
+    group = (~representative).astype(float)
+    return np.lexsort((lam.real, np.abs(lam.imag), group), axis=-1)
+
+
+def _scaling(system: LinearSystem) -> tuple[np.ndarray, np.ndarray]:
+    """Diagonal row and column scalings ``L``, ``R`` that make the pencil's entries O(1).
+
+    With ``v = q̇/ω`` (``R``) and rows divided by ``ω`` and ``ω² m`` (``L``), where
+    ``ω² = tr K / tr M`` and ``m = tr M / n``, the blocks ``K/(ω² m)``, ``M/(ω m)``,
+    ``D/(ω m)`` are of order one or smaller instead of spanning 1 … 1e10. LAPACK's
+    ``ggev`` does not scale by itself; unscaled, the round-off in Re λ at Table 1
+    values is ~1e-8 1/s — enough to fake a sign of σ near d = 0.
+    """
+    n = len(system.dofs)
+    tr_m = np.trace(system.M, axis1=-2, axis2=-1)
+    tr_k = np.abs(np.trace(system.stiffness, axis1=-2, axis2=-1))
+    omega = np.sqrt(np.where(tr_k > 0, tr_k, 1.0) / tr_m)
+    m = tr_m / n
+    ones = np.ones(n)
+    col = np.concatenate([np.broadcast_to(ones, (*omega.shape, n)), omega[..., None] * ones], axis=-1)
+    row = np.concatenate([(1.0 / omega)[..., None] * ones, (1.0 / (omega**2 * m))[..., None] * ones], axis=-1)
+    return row, col
 
 
 def eigenanalysis(system: LinearSystem) -> Eigenanalysis:
-    """Solve the generalised eigenproblem of ``system`` with left and right eigenvectors."""
+    """Solve the generalised eigenproblem of ``system`` with left and right eigenvectors.
+
+    The pencil is scaled (:func:`_scaling`) before LAPACK and the eigenvectors
+    are mapped back: with ``A' = L A R``, ``B' = L B R`` the eigenvalues are the
+    same, ``x = R x'`` and ``y = L y'``.
+    """
     a, b = system.first_order()
-    lam, left, right = scipy.linalg.eig(a, b, left=True, right=True)
+    row, col = _scaling(system)
+    a_s = row[..., :, None] * a * col[..., None, :]
+    b_s = row[..., :, None] * b * col[..., None, :]
+    lam, left, right = scipy.linalg.eig(a_s, b_s, left=True, right=True)
+    right = col[..., :, None] * right
+    left = row[..., :, None] * left
     order = ordered_eigenvalues(lam)
     lam = np.take_along_axis(lam, order, axis=-1)
     right = np.take_along_axis(right, order[..., None, :], axis=-1)

@@ -1,0 +1,577 @@
+"""Declared parameter sweeps: grids, vectorised eigenanalysis, tracked modes, critical values.
+
+A sweep is declared (in ``config/*.yaml``), not coded: a model, base
+parameters, and one or two axes, each setting one or several parameter keys
+(absolute values, or factors on the base values). The pipeline's stages map
+onto these functions:
+
+* :func:`sweep_spec_from_config` — parse and validate a config entry (every
+  grid point's parameters are checked; errors name ``sweeps.<name>...``).
+* :func:`grid_dataset` — the parameter grid as a Dataset.
+* :func:`linear_chunk` — eigenanalysis of one chunk of the flattened grid
+  (chunks make a large sweep spread over cluster jobs).
+* :func:`assemble_linear` — merge the chunks, follow the modes through the
+  sweep (:mod:`calstudy.tracking`), and locate where growth rates cross zero
+  by root-finding on the linearised model (STUDY §5), not by reading the grid.
+* :func:`nominal_dataset` — the eigenvalues of one parameter point.
+
+Examples
+--------
+>>> entry = {"model": "two-roller", "axes": [
+...     {"name": "kby_scale", "keys": ["kby"], "relative": True, "start": 0.5, "stop": 2.0, "num": 4}]}
+>>> spec = sweep_spec_from_config("bedding", entry)
+>>> grid = grid_dataset(spec)
+>>> lin = assemble_linear(grid, [linear_chunk(grid, 0, 2), linear_chunk(grid, 1, 2)])
+>>> lin["growth_rate"].dims
+('kby_scale', 'mode')
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import xarray as xr
+from scipy.optimize import brentq
+
+from .eigen import eigenanalysis, roundoff_tolerance
+from .linearization import linearize
+from .models import NipModel, get_model
+from .parameters import ParameterError, Parameters
+from .tracking import track_modes, track_modes_2d
+
+__all__ = [
+    "COORDINATES",
+    "Axis",
+    "SweepSpec",
+    "assemble_linear",
+    "grid_dataset",
+    "linear_chunk",
+    "nominal_dataset",
+    "sweep_spec_from_config",
+]
+
+COORDINATES = (
+    "x along the paper's travel; y of each roller measured away from the paper "
+    "(upper roller up, lower roller down); displacements from the prestressed steady state"
+)
+#: Grid points linearised at once (bounds the memory of the vectorised stage).
+BLOCK = 2048
+
+
+@dataclass(frozen=True)
+class Axis:
+    """One sweep axis.
+
+    Attributes
+    ----------
+    name
+        Dimension name in the datasets (an identifier, e.g. ``d_scale``).
+    keys
+        Parameter keys set along the axis (several: moved together).
+    values
+        Axis values.
+    relative
+        True: each key's value is its base value times the axis value.
+    long_name, units
+        Description of the axis values.
+    spacing
+        ``linear`` or ``log``.
+    """
+
+    name: str
+    keys: tuple[str, ...]
+    values: np.ndarray
+    relative: bool
+    long_name: str
+    units: str
+    spacing: str
+
+
+@dataclass(frozen=True)
+class SweepSpec:
+    """A declared sweep: model, base parameters, one or two axes."""
+
+    name: str
+    model: str
+    base: dict[str, float]
+    axes: tuple[Axis, ...]
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        """Grid shape."""
+        return tuple(len(a.values) for a in self.axes)
+
+    def parameters_at(self, values: Sequence[np.ndarray | float]) -> Parameters:
+        """Parameters at axis values (arrays of one shape, or scalars)."""
+        model = get_model(self.model)
+        base = model.parameters(self.base)
+        overrides = dict(self.base)
+        for axis, value in zip(self.axes, values, strict=True):
+            for key in axis.keys:
+                overrides[key] = base[key] * np.asarray(value) if axis.relative else np.asarray(value)
+        return model.parameters(overrides)
+
+
+def _where(name: str, i: int | None, field: str) -> str:
+    return f"sweeps.{name}" + (f".axes[{i}]" if i is not None else "") + (f".{field}" if field else "")
+
+
+def sweep_spec_from_config(name: str, entry: Mapping[str, Any], base: Mapping[str, float] | None = None) -> SweepSpec:
+    """Parse a sweep entry of the config and check every grid point's parameters.
+
+    Parameters
+    ----------
+    name
+        The sweep's key under ``sweeps:``.
+    entry
+        ``{"model", "parameters" (optional), "axes": [{"name", "keys", "relative", "start", "stop",
+        "num", "spacing" (linear|log), "long_name", "units"}]}``.
+    base
+        The model's base overrides (``models.<model>`` of the config); ``entry["parameters"]``
+        is merged over them.
+
+    Raises
+    ------
+    ValueError
+        With the config location (``sweeps.<name>.axes[i].<field>``), the value and what is allowed.
+    """
+    model_name = entry.get("model")
+    try:
+        model = get_model(str(model_name))
+    except ParameterError as exc:
+        raise ValueError(f"{_where(name, None, 'model')}: {exc}") from None
+    merged = {**dict(base or {}), **dict(entry.get("parameters") or {})}
+    try:
+        model.parameters(merged)
+    except ParameterError as exc:
+        raise ValueError(f"{_where(name, None, 'parameters')}: {exc}") from None
+    raw_axes = entry.get("axes") or []
+    if not 1 <= len(raw_axes) <= 2:
+        raise ValueError(f"{_where(name, None, 'axes')} = {len(raw_axes)} axes is not allowed: one or two axes")
+    known = {s.key for s in model.specs}
+    axes = []
+    for i, ax in enumerate(raw_axes):
+        keys = tuple(ax.get("keys") or [])
+        if not keys:
+            raise ValueError(f"{_where(name, i, 'keys')} = [] is not allowed: at least one parameter key")
+        for key in keys:
+            if key not in known:
+                raise ValueError(
+                    f"{_where(name, i, 'keys')} = {key!r} is not allowed: unknown key for model {model.name!r}; "
+                    f"known keys: {', '.join(sorted(known))}"
+                )
+        spacing = ax.get("spacing", "linear")
+        num = int(ax.get("num", 2))
+        start, stop = float(ax["start"]), float(ax["stop"])
+        if num < 1:
+            raise ValueError(f"{_where(name, i, 'num')} = {num} is not allowed: num must be >= 1")
+        if spacing == "log":
+            for field, val in (("start", start), ("stop", stop)):
+                if not val > 0:
+                    raise ValueError(f"{_where(name, i, field)} = {val} is not allowed: log spacing needs values > 0")
+            values = np.geomspace(start, stop, num)
+        elif spacing == "linear":
+            values = np.linspace(start, stop, num)
+        else:
+            raise ValueError(f"{_where(name, i, 'spacing')} = {spacing!r} is not allowed: 'linear' or 'log'")
+        axis_name = str(ax.get("name") or "_".join(keys))
+        if not axis_name.isidentifier():
+            raise ValueError(f"{_where(name, i, 'name')} = {axis_name!r} is not allowed: must be an identifier")
+        if axis_name in known:
+            raise ValueError(
+                f"{_where(name, i, 'name')} = {axis_name!r} is not allowed: axis names must differ from parameter keys "
+                f"(the grid stores every parameter as a variable); e.g. {axis_name + '_value'!r}"
+            )
+        relative = bool(ax.get("relative", False))
+        default_unit = "1" if relative else next(s.unit for s in model.specs if s.key == keys[0])
+        axes.append(
+            Axis(
+                name=axis_name,
+                keys=keys,
+                values=values,
+                relative=relative,
+                long_name=str(ax.get("long_name") or (f"{'/'.join(keys)} relative to base" if relative else "/".join(keys))),
+                units=str(ax.get("units") or default_unit),
+                spacing=spacing,
+            )
+        )
+    if len(axes) == 2 and axes[0].name == axes[1].name:
+        raise ValueError(f"{_where(name, 1, 'name')} = {axes[1].name!r} is not allowed: axis names must differ")
+    spec = SweepSpec(name=name, model=model.name, base=merged, axes=tuple(axes))
+    # check every point of the grid (ends suffice for monotone single-key checks, but keys interact)
+    mesh = np.meshgrid(*[a.values for a in spec.axes], indexing="ij")
+    try:
+        spec.parameters_at([m.ravel() for m in mesh])
+    except ParameterError as exc:
+        i = next((j for j, a in enumerate(spec.axes) if exc.key in a.keys), None)
+        field = "start/stop" if i is not None else "parameters"
+        raise ValueError(f"{_where(name, i, field)}: {exc}") from None
+    return spec
+
+
+def _spec_json(spec: SweepSpec) -> str:
+    return json.dumps(
+        {
+            "name": spec.name,
+            "model": spec.model,
+            "base": spec.base,
+            "axes": [
+                {
+                    "name": a.name,
+                    "keys": list(a.keys),
+                    "relative": a.relative,
+                    "long_name": a.long_name,
+                    "units": a.units,
+                    "spacing": a.spacing,
+                    "values": a.values.tolist(),
+                }
+                for a in spec.axes
+            ],
+        }
+    )
+
+
+def spec_from_grid(grid: xr.Dataset) -> SweepSpec:
+    """Rebuild the :class:`SweepSpec` stored in a grid dataset's attributes."""
+    d = json.loads(grid.attrs["sweep_spec"])
+    axes = tuple(
+        Axis(a["name"], tuple(a["keys"]), np.asarray(a["values"], float), a["relative"], a["long_name"], a["units"], a["spacing"])
+        for a in d["axes"]
+    )
+    return SweepSpec(name=d["name"], model=d["model"], base=d["base"], axes=axes)
+
+
+def grid_dataset(spec: SweepSpec) -> xr.Dataset:
+    """The parameter grid: axis coordinates and every model parameter on the grid."""
+    model = get_model(spec.model)
+    mesh = np.meshgrid(*[a.values for a in spec.axes], indexing="ij")
+    p = spec.parameters_at(mesh)
+    dims = tuple(a.name for a in spec.axes)
+    coords = {a.name: (a.name, a.values, {"long_name": a.long_name, "units": a.units}) for a in spec.axes}
+    data = {}
+    for s in model.specs:
+        data[s.key] = (
+            dims,
+            np.broadcast_to(np.asarray(p[s.key], float), spec.shape).copy(),
+            {"long_name": s.description, "units": s.unit},
+        )
+    ds = xr.Dataset(data, coords=coords)
+    ds.attrs.update(model=spec.model, sweep=spec.name, sweep_spec=_spec_json(spec), coordinates_convention=COORDINATES)
+    return ds
+
+
+def _grid_parameters(grid: xr.Dataset, flat: np.ndarray) -> Parameters:
+    model = get_model(grid.attrs["model"])
+    return model.parameters({s.key: grid[s.key].values.ravel()[flat] for s in model.specs})
+
+
+def _eigen_block(model: NipModel, p: Parameters) -> dict[str, np.ndarray]:
+    eig = eigenanalysis(linearize(model, p))
+    n = len(model.dofs)
+    lam = eig.eigenvalues[..., :n]
+    shapes = eig.mode_shapes[..., :n]  # (..., ndof, n)
+    return {
+        "lam": lam,
+        "cond": eig.condition[..., :n],
+        "shapes": np.swapaxes(shapes, -1, -2),  # (..., mode, dof)
+    }
+
+
+def linear_chunk(grid: xr.Dataset, index: int = 0, count: int = 1) -> xr.Dataset:
+    """Eigenanalysis of chunk ``index`` of ``count`` of the flattened grid (raw LAPACK order per point).
+
+    Returns a Dataset with dims ``(point, mode, dof)``; ``point`` is the flat
+    (C-order) grid index.
+    """
+    if not 0 <= index < count:
+        raise ValueError(f"chunk index = {index} is not allowed: 0 <= index < count = {count}")
+    model = get_model(grid.attrs["model"])
+    size = int(np.prod([grid.sizes[d] for d in grid[model.specs[0].key].dims]))
+    flat = np.array_split(np.arange(size), count)[index]
+    n = len(model.dofs)
+    lam = np.empty((len(flat), n), complex)
+    cond = np.empty((len(flat), n))
+    shapes = np.empty((len(flat), n, n), complex)
+    for start in range(0, len(flat), BLOCK):
+        sel = flat[start : start + BLOCK]
+        out = _eigen_block(model, _grid_parameters(grid, sel))
+        lam[start : start + len(sel)] = out["lam"]
+        cond[start : start + len(sel)] = out["cond"]
+        shapes[start : start + len(sel)] = out["shapes"]
+    ds = xr.Dataset(
+        {
+            "eigenvalue_real": (("point", "mode"), lam.real, {"long_name": "Re λ (unsorted)", "units": "1/s"}),
+            "eigenvalue_imag": (("point", "mode"), lam.imag, {"long_name": "Im λ (unsorted)", "units": "rad/s"}),
+            "condition_number": (("point", "mode"), cond, {"long_name": "eigenvalue condition number", "units": "1"}),
+            "mode_shape_real": (("point", "mode", "dof"), shapes.real, {"long_name": "mode shape, real part", "units": "1"}),
+            "mode_shape_imag": (("point", "mode", "dof"), shapes.imag, {"long_name": "mode shape, imaginary part", "units": "1"}),
+        },
+        coords={
+            "point": ("point", flat, {"long_name": "flat grid index", "units": "1"}),
+            "mode": ("mode", np.arange(n), {"long_name": "eigenvalue index (LAPACK order, Im λ >= 0)", "units": "1"}),
+            "dof": ("dof", list(model.dofs), {"long_name": "degree of freedom", "units": "1"}),
+        },
+    )
+    ds.attrs.update(model=model.name, sweep=grid.attrs.get("sweep", ""), chunk=f"{index}/{count}")
+    return ds
+
+
+def mode_label(frequency_hz: float, shape: np.ndarray, dofs: Sequence[str]) -> str:
+    """Describe a mode: frequency and dominant degrees of freedom.
+
+    For two rollers with both ``y`` large, says whether the rollers move
+    together (``y1`` and ``y2`` of opposite sign, since ``y2`` points down)
+    or squeeze the nip.
+    """
+    w = np.abs(shape) ** 2
+    w = w / w.sum()
+    dominant = [d for d, wi in zip(dofs, w, strict=True) if wi > 0.1] or [dofs[int(np.argmax(w))]]
+    text = f"{frequency_hz:.1f} Hz, " + "+".join(dominant)
+    if {"y1", "y2"} <= set(dominant):
+        i1, i2 = list(dofs).index("y1"), list(dofs).index("y2")
+        together = np.real(shape[i1] * np.conj(shape[i2])) < 0
+        text += " (rollers moving together)" if together else " (squeezing the nip)"
+    return text
+
+
+def _reference_index(spec: SweepSpec) -> tuple[int, ...]:
+    """Grid index nearest the base point (axis value 1 for relative axes, else the middle)."""
+    idx = []
+    for a in spec.axes:
+        if a.relative:
+            idx.append(
+                int(np.argmin(np.abs(np.log(np.maximum(a.values, 1e-300)))))
+                if np.all(a.values > 0)
+                else int(np.argmin(np.abs(a.values - 1)))
+            )
+        else:
+            idx.append(len(a.values) // 2)
+    return tuple(idx)
+
+
+def _tracked_sigma(spec: SweepSpec, values: Sequence[float], target: complex) -> float:
+    """Growth rate at axis values, of the eigenvalue nearest ``target``."""
+    model = get_model(spec.model)
+    out = _eigen_block(model, spec.parameters_at([np.asarray(v) for v in values]))
+    lam = out["lam"]
+    return float(lam[np.argmin(np.abs(lam - target))].real)
+
+
+def _max_sigma(spec: SweepSpec, values: Sequence[float]) -> float:
+    model = get_model(spec.model)
+    out = _eigen_block(model, spec.parameters_at([np.asarray(v) for v in values]))
+    return float(out["lam"].real.max())
+
+
+def _root(f, a: float, b: float, log: bool) -> float:
+    if log:
+        return math.exp(brentq(lambda u: f(math.exp(u)), math.log(a), math.log(b), xtol=1e-12, rtol=1e-10))
+    return brentq(f, a, b, xtol=1e-14 * max(abs(a), abs(b), 1.0), rtol=1e-10)
+
+
+def _signed(sigma: np.ndarray, tol: np.ndarray) -> np.ndarray:
+    """Sign of σ, 0 where it is zero within round-off (no spurious crossings)."""
+    return np.where(np.abs(sigma) <= tol, 0.0, np.sign(sigma))
+
+
+def _critical_values_1d(spec: SweepSpec, lam: np.ndarray, tol: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    axis = spec.axes[0]
+    n = lam.shape[-1]
+    crit = np.full(n, np.nan)
+    freq = np.full(n, np.nan)
+    count = np.zeros(n, dtype=int)
+    sigma = _signed(lam.real, tol)
+    for j in range(n):
+        changes = np.nonzero(sigma[:-1, j] * sigma[1:, j] < 0)[0]
+        count[j] = len(changes)
+        if len(changes) == 0:
+            continue
+        k = changes[0]
+        a, b = axis.values[k], axis.values[k + 1]
+        target = 0.5 * (lam[k, j] + lam[k + 1, j])
+        v = _root(lambda x, t=target: _tracked_sigma(spec, [x], t), a, b, axis.spacing == "log" and a > 0)
+        crit[j] = v
+        model = get_model(spec.model)
+        out = _eigen_block(model, spec.parameters_at([np.asarray(v)]))
+        freq[j] = float(out["lam"][np.argmin(np.abs(out["lam"] - target))].imag / (2 * math.pi))
+    return crit, freq, count
+
+
+def _boundary_2d(spec: SweepSpec, smax: np.ndarray, tol: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    a0, a1 = spec.axes
+    pts0, pts1 = [], []
+    signs = _signed(smax, tol)
+    for i in range(smax.shape[0]):  # along axis 1 at fixed axis-0 values
+        row = signs[i]
+        for k in np.nonzero(row[:-1] * row[1:] < 0)[0]:
+            v = _root(lambda x, i=i: _max_sigma(spec, [a0.values[i], x]), a1.values[k], a1.values[k + 1], a1.spacing == "log")
+            pts0.append(a0.values[i])
+            pts1.append(v)
+    for j in range(smax.shape[1]):  # along axis 0 at fixed axis-1 values
+        col = signs[:, j]
+        for k in np.nonzero(col[:-1] * col[1:] < 0)[0]:
+            v = _root(lambda x, j=j: _max_sigma(spec, [x, a1.values[j]]), a0.values[k], a0.values[k + 1], a0.spacing == "log")
+            pts0.append(v)
+            pts1.append(a1.values[j])
+    return np.asarray(pts0, float), np.asarray(pts1, float)
+
+
+def assemble_linear(grid: xr.Dataset, chunks: Sequence[xr.Dataset]) -> xr.Dataset:
+    """Merge chunks, follow modes through the sweep, locate critical values.
+
+    Returns a Dataset with dims ``(axes..., mode, dof)``: ``growth_rate``,
+    ``frequency``, ``damping_ratio``, ``condition_number``, ``mode_shape_real``,
+    ``mode_shape_imag``, ``eigenvalue_imag``, ``max_growth_rate``, ``mode_label``;
+    for one axis ``critical_value``/``critical_frequency``/``crossing_count`` per
+    mode; for two axes the traced boundary ``boundary_<axis0>``, ``boundary_<axis1>``.
+    """
+    spec = spec_from_grid(grid)
+    model = get_model(spec.model)
+    raw = xr.concat(list(chunks), dim="point").sortby("point")
+    size = int(np.prod(spec.shape))
+    if raw.sizes["point"] != size or not np.array_equal(raw["point"].values, np.arange(size)):
+        raise ValueError(f"chunks cover {raw.sizes['point']} of {size} grid points (missing or duplicated chunks)")
+    n = len(model.dofs)
+    lam = (raw["eigenvalue_real"].values + 1j * raw["eigenvalue_imag"].values).reshape((*spec.shape, n))
+    cond = raw["condition_number"].values.reshape((*spec.shape, n))
+    shapes = (raw["mode_shape_real"].values + 1j * raw["mode_shape_imag"].values).reshape((*spec.shape, n, n))
+    shapes_cols = np.swapaxes(shapes, -1, -2)  # (..., dof, mode) for tracking
+    if len(spec.axes) == 1:
+        perm = track_modes(lam, shapes_cols)
+    else:
+        perm = track_modes_2d(lam, shapes_cols)
+    lam = np.take_along_axis(lam, perm, axis=-1)
+    cond = np.take_along_axis(cond, perm, axis=-1)
+    shapes = np.take_along_axis(shapes, perm[..., None], axis=-2)
+    # order the tracked modes by frequency at the reference point
+    ref = _reference_index(spec)
+    order = np.argsort(lam[ref].imag, kind="stable")
+    lam, cond, shapes = lam[..., order], cond[..., order], shapes[..., order, :]
+    dims = tuple(a.name for a in spec.axes)
+    coords: dict[str, Any] = {a.name: (a.name, a.values, {"long_name": a.long_name, "units": a.units}) for a in spec.axes}
+    coords["mode"] = ("mode", np.arange(n), {"long_name": "mode (tracked through the sweep)", "units": "1"})
+    coords["dof"] = ("dof", list(model.dofs), {"long_name": "degree of freedom", "units": "1"})
+    labels = [mode_label(float(lam[ref][j].imag / (2 * math.pi)), shapes[ref][j], model.dofs) for j in range(n)]
+    tol = roundoff_tolerance(lam, cond)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        zeta = -lam.real / np.abs(lam)
+    data = {
+        "growth_rate": ((*dims, "mode"), lam.real, {"long_name": "growth rate σ = Re λ", "units": "1/s"}),
+        "frequency": ((*dims, "mode"), lam.imag / (2 * math.pi), {"long_name": "frequency Im λ / 2π", "units": "Hz"}),
+        "eigenvalue_imag": ((*dims, "mode"), lam.imag, {"long_name": "Im λ", "units": "rad/s"}),
+        "damping_ratio": ((*dims, "mode"), zeta, {"long_name": "damping ratio -Re λ/|λ|", "units": "1"}),
+        "condition_number": ((*dims, "mode"), cond, {"long_name": "eigenvalue condition number", "units": "1"}),
+        "mode_shape_real": (
+            (*dims, "mode", "dof"),
+            shapes.real,
+            {"long_name": "right eigenvector (displacements), real part", "units": "1"},
+        ),
+        "mode_shape_imag": (
+            (*dims, "mode", "dof"),
+            shapes.imag,
+            {"long_name": "right eigenvector (displacements), imaginary part", "units": "1"},
+        ),
+        "growth_rate_tolerance": (
+            (*dims, "mode"),
+            tol,
+            {"long_name": "round-off bound on σ (100 ε κ |λ|): |σ| below it is zero", "units": "1/s"},
+        ),
+        "max_growth_rate": (dims, lam.real.max(axis=-1), {"long_name": "largest growth rate over all modes", "units": "1/s"}),
+        "mode_label": (
+            ("mode",),
+            np.array(labels, dtype=object),
+            {"long_name": "mode description at the reference point", "units": "1"},
+        ),
+    }
+    ds = xr.Dataset(data, coords=coords)
+    axis_units = spec.axes[0].units
+    if len(spec.axes) == 1:
+        crit, cfreq, count = _critical_values_1d(spec, lam, tol)
+        ds["critical_value"] = (
+            ("mode",),
+            crit,
+            {
+                "long_name": f"{spec.axes[0].name} where σ of the mode crosses zero (first crossing; NaN: none)",
+                "units": axis_units,
+            },
+        )
+        ds["critical_frequency"] = (("mode",), cfreq, {"long_name": "frequency at the critical value", "units": "Hz"})
+        ds["crossing_count"] = (("mode",), count, {"long_name": "number of sign changes of σ along the sweep", "units": "1"})
+    else:
+        imax = np.argmax(lam.real, axis=-1)[..., None]
+        b0, b1 = _boundary_2d(spec, lam.real.max(axis=-1), np.take_along_axis(tol, imax, axis=-1)[..., 0])
+        found = len(b0) > 0
+        if not found:
+            b0, b1 = np.array([np.nan]), np.array([np.nan])
+        a0, a1 = spec.axes
+        ds[f"boundary_{a0.name}"] = (
+            ("boundary_point",),
+            b0,
+            {"long_name": f"stability boundary (max σ = 0): {a0.long_name}", "units": a0.units},
+        )
+        ds[f"boundary_{a1.name}"] = (
+            ("boundary_point",),
+            b1,
+            {"long_name": f"stability boundary (max σ = 0): {a1.long_name}", "units": a1.units},
+        )
+        ds = ds.assign_coords(
+            boundary_point=("boundary_point", np.arange(len(b0)), {"long_name": "boundary point", "units": "1"})
+        )
+        ds.attrs["boundary_found"] = int(found)
+    ds.attrs.update(
+        model=spec.model,
+        sweep=spec.name,
+        sweep_spec=grid.attrs["sweep_spec"],
+        reference_point=json.dumps({a.name: float(a.values[i]) for a, i in zip(spec.axes, ref, strict=True)}),
+        coordinates_convention=COORDINATES,
+        mode_tracking="optimal assignment on extrapolated-eigenvalue distance and MAC (calstudy.tracking)",
+        critical_values="brentq root-finding on the linearised model between grid points with a sign change",
+    )
+    return ds
+
+
+def nominal_dataset(model_name: str, overrides: Mapping[str, float] | None = None) -> xr.Dataset:
+    """Eigenvalues of one parameter point, ascending frequency (dims ``mode``, ``dof``)."""
+    model = get_model(model_name)
+    p = model.parameters(dict(overrides or {}))
+    eig = eigenanalysis(linearize(model, p))
+    n = len(model.dofs)
+    lam = eig.eigenvalues[:n]
+    shapes = eig.mode_shapes[:, :n].T  # (mode, dof)
+    labels = [mode_label(float(lam[j].imag / (2 * math.pi)), shapes[j], model.dofs) for j in range(n)]
+    ds = xr.Dataset(
+        {
+            "growth_rate": (("mode",), lam.real, {"long_name": "growth rate σ = Re λ", "units": "1/s"}),
+            "frequency": (("mode",), lam.imag / (2 * math.pi), {"long_name": "frequency Im λ / 2π", "units": "Hz"}),
+            "damping_ratio": (("mode",), eig.damping_ratio[:n], {"long_name": "damping ratio -Re λ/|λ|", "units": "1"}),
+            "condition_number": (("mode",), eig.condition[:n], {"long_name": "eigenvalue condition number", "units": "1"}),
+            "mode_shape_real": (
+                ("mode", "dof"),
+                shapes.real,
+                {"long_name": "right eigenvector (displacements), real part", "units": "1"},
+            ),
+            "mode_shape_imag": (
+                ("mode", "dof"),
+                shapes.imag,
+                {"long_name": "right eigenvector (displacements), imaginary part", "units": "1"},
+            ),
+            "mode_label": (("mode",), np.array(labels, dtype=object), {"long_name": "mode description", "units": "1"}),
+        },
+        coords={
+            "mode": ("mode", np.arange(n), {"long_name": "mode (ascending frequency)", "units": "1"}),
+            "dof": ("dof", list(model.dofs), {"long_name": "degree of freedom", "units": "1"}),
+        },
+    )
+    ds.attrs.update(
+        model=model.name,
+        title=model.title,
+        parameters=json.dumps(p.as_floats()),
+        regime=json.dumps(model.regime(p)),
+        coordinates_convention=COORDINATES,
+    )
+    return ds

@@ -1,0 +1,152 @@
+"""Declared sweeps: grid, chunked eigenanalysis, tracking, critical values."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from calstudy.eigen import eigenanalysis
+from calstudy.io.netcdf import check_cf, read_dataset, write_dataset
+from calstudy.linearization import linearize
+from calstudy.models import get_model
+from calstudy.sweep import assemble_linear, grid_dataset, linear_chunk, nominal_dataset, sweep_spec_from_config
+
+DAMPING = {
+    "model": "two-roller",
+    "axes": [{"name": "d_scale", "keys": ["d1x", "d1y", "d2x", "d2y"], "relative": True, "start": 0.0, "stop": 2.0, "num": 9}],
+}
+
+
+def _run(entry: dict, chunks: int = 1, name: str = "s"):
+    grid = grid_dataset(sweep_spec_from_config(name, entry))
+    return grid, assemble_linear(grid, [linear_chunk(grid, i, chunks) for i in range(chunks)])
+
+
+def test_chunks_give_the_same_result_as_one_job() -> None:
+    _, one = _run(DAMPING, 1)
+    _, three = _run(DAMPING, 3)
+    np.testing.assert_array_equal(one["growth_rate"].values, three["growth_rate"].values)
+
+
+def test_sweep_values_match_pointwise_linearisation() -> None:
+    grid, lin = _run(DAMPING)
+    model = get_model("two-roller")
+    for i in (0, 4, 8):
+        scale = float(grid["d_scale"][i])
+        p = model.parameters({k: 400.0 * scale for k in ("d1x", "d1y", "d2x", "d2y")})
+        eig = eigenanalysis(linearize(model, p))
+        ref = np.sort(eig.eigenvalues[:4].real)
+        np.testing.assert_allclose(np.sort(lin["growth_rate"].values[i]), ref, rtol=1e-8, atol=1e-12)
+        assert float(grid["d1x"][i]) == pytest.approx(400.0 * scale)
+
+
+def test_undamped_end_is_marginal_not_unstable() -> None:
+    """d = 0: the two-roller model's eigenvalues are imaginary (λ² real), σ = 0 within round-off."""
+    _, lin = _run(DAMPING)
+    sigma = lin["growth_rate"].isel(d_scale=0)
+    tol = lin["growth_rate_tolerance"].isel(d_scale=0)
+    assert np.all(np.abs(sigma) <= tol)
+    assert np.all(np.isnan(lin["critical_value"].values))  # no spurious crossing from round-off
+
+
+def test_x_mode_growth_rate_is_bearing_damping() -> None:
+    """Single-slip without sticking point: σ of the x-mode is -dx/(2m) exactly (Eq. (10) + bearing damping)."""
+    entry = {
+        "model": "single-slip",
+        "parameters": {"dy": 10.0},
+        "axes": [{"name": "dx_value", "keys": ["dx"], "relative": False, "start": 0.0, "stop": 100.0, "num": 5}],
+    }
+    _, lin = _run(entry)
+    m = get_model("single-slip").parameters().m
+    x_mode = int(np.argmin(np.abs(lin["frequency"].isel(dx_value=-1).values - 17.3)))
+    np.testing.assert_allclose(
+        lin["growth_rate"].isel(mode=x_mode).values, -lin["dx_value"].values / (2 * m), rtol=1e-9, atol=1e-14
+    )
+    assert np.isnan(lin["critical_value"].values[x_mode])  # σ = 0 at dx = 0 is marginal, not a crossing
+
+
+def test_divergence_critical_value_matches_sherman_morrison() -> None:
+    """A real crossing: soft upper bearings in x diverge under the nip preload's negative geometric
+    stiffness (-P/D). The root-finder's critical k1x must equal the Sherman–Morrison root of
+    det(K + N) = 0, an independent route (λ = 0 at a divergence)."""
+    model = get_model("two-roller")
+    entry = {
+        "model": "two-roller",
+        "parameters": {"kby": 8.5e12},
+        "axes": [
+            {"name": "k1x_value", "keys": ["k1x"], "relative": False, "start": 1e6, "stop": 2e7, "num": 20, "spacing": "log"}
+        ],
+    }
+    _, lin = _run(entry)
+    crossed = np.nonzero(np.isfinite(lin["critical_value"].values))[0]
+    assert len(crossed) == 1
+    k_crit = float(lin["critical_value"].values[crossed[0]])
+    assert float(lin["critical_frequency"].values[crossed[0]]) == pytest.approx(0.0, abs=1e-6)
+    k0 = 1e7
+    s0 = linearize(model, model.parameters(kby=8.5e12, k1x=k0)).stiffness
+    expected = k0 - 1.0 / np.linalg.inv(s0)[0, 0]  # det(S0 + (k - k0) e1 e1ᵀ) = 0
+    assert k_crit == pytest.approx(expected, rel=1e-7)
+    # below it the static mode grows, above it all modes are stable (no damping-free flutter)
+    assert lin["max_growth_rate"].isel(k1x_value=0) > 0 > lin["max_growth_rate"].isel(k1x_value=-1)
+
+
+def test_two_dimensional_map_and_dataset_round_trip(tmp_path) -> None:
+    entry = {
+        "model": "two-roller",
+        "axes": [
+            {
+                "name": "d_scale",
+                "keys": ["d1x", "d1y", "d2x", "d2y"],
+                "relative": True,
+                "spacing": "log",
+                "start": 1e-3,
+                "stop": 1.0,
+                "num": 4,
+            },
+            {"name": "kby_scale", "keys": ["kby"], "relative": True, "spacing": "log", "start": 0.1, "stop": 10.0, "num": 3},
+        ],
+    }
+    _, lin = _run(entry, 2)
+    assert lin["growth_rate"].dims == ("d_scale", "kby_scale", "mode")
+    check_cf(lin)
+    path = write_dataset(lin, tmp_path / "map.nc", config_hash="abc", history="test")
+    back = read_dataset(path)
+    np.testing.assert_array_equal(back["growth_rate"].values, lin["growth_rate"].values)
+    assert back.attrs["config_sha256"] == "abc" and "calstudy_version" in back.attrs
+    assert list(back["mode_label"].values) == list(lin["mode_label"].values)
+
+
+@pytest.mark.parametrize(
+    ("patch", "fragment"),
+    [
+        ({"keys": ["nonsense"]}, "sweeps.s.axes[0].keys"),
+        ({"start": -1.0}, "d1x = -400.0"),
+        ({"spacing": "cubic"}, "sweeps.s.axes[0].spacing"),
+        ({"spacing": "log", "start": 0.0}, "sweeps.s.axes[0].start = 0.0"),
+        ({"name": "not an identifier"}, "sweeps.s.axes[0].name"),
+    ],
+)
+def test_bad_sweep_entries_name_the_location(patch: dict, fragment: str) -> None:
+    entry = {"model": "two-roller", "axes": [{**DAMPING["axes"][0], **patch}]}
+    with pytest.raises(ValueError, match=None) as info:
+        sweep_spec_from_config("s", entry)
+    assert fragment in str(info.value)
+
+
+def test_bad_model_and_base_parameters_are_refused() -> None:
+    with pytest.raises(ValueError, match=r"sweeps\.s\.model"):
+        sweep_spec_from_config("s", {"model": "three-roller", "axes": DAMPING["axes"]})
+    with pytest.raises(ValueError, match=r"sweeps.s.parameters: kby = -1.0"):
+        sweep_spec_from_config("s", {"model": "two-roller", "parameters": {"kby": -1.0}, "axes": DAMPING["axes"]})
+
+
+def test_nominal_dataset_matches_eigenanalysis() -> None:
+    ds = nominal_dataset("two-roller", {"kby": 9e11})
+    model = get_model("two-roller")
+    eig = eigenanalysis(linearize(model, model.parameters(kby=9e11)))
+    np.testing.assert_allclose(ds["frequency"].values, eig.frequency_hz[:4], rtol=1e-12)
+    assert "driven by the paper" in ds.attrs["regime"]
+    assert ds["growth_rate"].attrs["units"] == "1/s"
+    assert math.isclose(float(ds["frequency"].max()), float(eig.frequency_hz[:4].max()))

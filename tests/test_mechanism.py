@@ -60,3 +60,24 @@ def test_parameter_sensitivity_of_an_uncoupled_damped_mode() -> None:
     assert float(ds["growth_rate_elasticity"].sel(parameter="dx")[x_mode]) == pytest.approx(sigma, rel=1e-6)
     assert float(ds["growth_rate_elasticity"].sel(parameter="m")[x_mode]) == pytest.approx(-sigma, rel=1e-3)
     assert np.isnan(ds["growth_rate_elasticity"].sel(parameter="dy")).all()  # zero value: not perturbed
+
+
+def test_scan_classifies_flutter_and_divergence_consistently() -> None:
+    """Flutter rows have a growing complex pair, divergence rows a growing real eigenvalue."""
+    from calstudy.scan import random_stability_scan
+
+    ds = random_stability_scan("two-roller-stick", samples=400, seed=5)
+    model = get_model("two-roller-stick")
+    keys = [k for k in ds.data_vars if k in {s.key for s in model.specs}]
+    for flag in ("flutter", "divergence"):
+        rows = np.nonzero(ds[flag].values)[0][:3]
+        for i in rows:
+            p = model.parameters({k: float(ds[k][i]) for k in keys} | {"d1x": 0.0, "d1y": 0.0, "d2x": 0.0, "d2y": 0.0})
+            lam = eigenanalysis(linearize(model, p)).eigenvalues
+            growing = lam[lam.real > 1e-6]
+            assert len(growing) > 0
+            if flag == "flutter":
+                assert np.any(growing.imag != 0)
+            else:
+                assert np.any(growing.imag == 0)
+    assert ds.attrs["flutter_count"] == int(ds["flutter"].sum())

@@ -1,0 +1,99 @@
+"""Random stability scans: does the model self-excite anywhere in a wide parameter box?
+
+The paper reports an unstable mode near 30 Hz at Table 1 values; the faithful
+two-roller model is stable there (see ``docs/model.md``). This module asks the
+broader question with a reproducible random scan over the design parameters
+(log-uniform where a parameter spans decades), with **zero bearing damping**
+(the most unstable case: damping only removes energy) and classifies every
+sample as stable, marginal (σ = 0 within round-off), *flutter* (a growing
+oscillation, Im λ ≠ 0) or *divergence* (a growing real eigenvalue).
+
+Examples
+--------
+>>> ds = random_stability_scan("two-roller", samples=50, seed=1)
+>>> int(ds["flutter"].sum())
+0
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import xarray as xr
+
+from .eigen import eigenanalysis
+from .linearization import linearize
+from .models import get_model
+
+__all__ = ["SCAN_BOX", "random_stability_scan"]
+
+#: Scanned ranges: (low, high, log-uniform?). Slips get a random sign (driven or driving).
+SCAN_BOX: dict[str, tuple[float, float, bool]] = {
+    "omega1": (2 * np.pi * 5.0, 2 * np.pi * 60.0, False),
+    "omega2": (2 * np.pi * 5.0, 2 * np.pi * 60.0, False),
+    "m2": (2000.0, 40000.0, True),
+    "kby": (8.5e8, 8.5e12, True),
+    "mu": (0.0, 0.9, False),
+    "slip1": (1e-3, 1e-1, True),
+    "slip2": (1e-3, 1e-1, True),
+}
+_DAMPING_KEYS = ("d1x", "d1y", "d2x", "d2y", "dx", "dy")
+
+
+def random_stability_scan(model_name: str, samples: int = 3000, seed: int = 0) -> xr.Dataset:
+    """Classify ``samples`` random parameter points of ``model_name`` with zero bearing damping."""
+    model = get_model(model_name)
+    keys = {s.key for s in model.specs}
+    rng = np.random.default_rng(seed)
+    overrides: dict[str, np.ndarray] = {}
+    for key, (lo, hi, log) in SCAN_BOX.items():
+        if key not in keys:
+            continue
+        vals = np.exp(rng.uniform(np.log(lo), np.log(hi), samples)) if log else rng.uniform(lo, hi, samples)
+        if key.startswith("slip"):
+            vals = vals * rng.choice([-1.0, 1.0], samples)
+        overrides[key] = vals
+    for key in _DAMPING_KEYS:
+        if key in keys:
+            overrides[key] = np.zeros(samples)
+    p = model.parameters(overrides)
+    eig = eigenanalysis(linearize(model, p))
+    n = len(model.dofs)
+    lam = eig.eigenvalues[:, :n]
+    tol = eig.growth_rate_tolerance[:, :n]
+    growing = lam.real > tol
+    flutter = np.any(growing & (lam.imag != 0.0), axis=-1)
+    divergence = np.any(growing & (lam.imag == 0.0), axis=-1)
+    marginal = ~(flutter | divergence) & np.any(np.abs(lam.real) <= tol, axis=-1)
+    data = {
+        key: (
+            ("sample",),
+            np.asarray(p[key], float),
+            {
+                "long_name": next(s.description for s in model.specs if s.key == key),
+                "units": next(s.unit for s in model.specs if s.key == key),
+            },
+        )
+        for key in overrides
+    }
+    data.update(
+        max_growth_rate=(("sample",), lam.real.max(axis=-1), {"long_name": "largest growth rate", "units": "1/s"}),
+        flutter=(("sample",), flutter.astype(np.int8), {"long_name": "a growing oscillation (Im λ ≠ 0)", "units": "1"}),
+        divergence=(
+            ("sample",),
+            divergence.astype(np.int8),
+            {"long_name": "a growing real eigenvalue (static divergence)", "units": "1"},
+        ),
+        marginal=(("sample",), marginal.astype(np.int8), {"long_name": "no growth, some σ = 0 within round-off", "units": "1"}),
+    )
+    ds = xr.Dataset(data, coords={"sample": ("sample", np.arange(samples), {"long_name": "sample index", "units": "1"})})
+    ds.attrs.update(
+        model=model.name,
+        seed=seed,
+        box=json.dumps(SCAN_BOX),
+        note="bearing damping set to zero; other parameters at their defaults",
+        flutter_count=int(flutter.sum()),
+        divergence_count=int(divergence.sum()),
+    )
+    return ds

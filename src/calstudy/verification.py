@@ -1,0 +1,405 @@
+"""Nonlinear verification of the linear eigenvalues: simulate, extract, compare.
+
+For a model and one or several parameter points ("cases"), every mode is
+simulated three times in one batch (:func:`calstudy.simulation.simulate`):
+
+* ``reference`` — steady state plus ``Re x_j`` with ``max |q(0)| = A``,
+  ``A = AMPLITUDE_RATIO (h1 - h0)``, step ``h`` (20 steps per period, capped by
+  the highest mode), ``n`` steps covering at least :data:`PERIODS` periods;
+* ``half-amplitude`` — the same with ``A/2`` (linearity criterion);
+* ``half-step`` — the same with ``h/2``, hence over half the time
+  (convergence criterion); it is compared with the reference over the same
+  window, the first half of the reference run.
+
+Each run's mode is extracted with :func:`calstudy.extraction.extract_mode`
+and compared with the linear eigenvalue.
+
+Criteria (each row carries its pass/fail flags):
+
+* **frequency**: ``|f_nl - f_lin| <= 1e-4 f_lin`` (0.01 %).
+* **growth rate**: ``|σ_nl - σ_lin| <= 5e-3 |σ_lin|`` (0.5 %). Where the linear
+  growth rate is zero to working precision — ``|σ_lin| <= 1e-8 |λ|``, e.g. the
+  undamped single-roller models, where ``σ_lin = 0`` exactly — a relative
+  difference means nothing; such rows are judged absolutely:
+  ``|σ_nl - σ_lin| <= 3 u`` (``u`` the growth rate's uncertainty).
+* **uncertainty**: ``u <= 5e-4 |σ_lin|``, a tenth of the tolerance (absolute
+  rows: no requirement beyond the above). ``u`` combines the fit's
+  uncertainty (:class:`calstudy.extraction.ModalFit`) with the
+  discretisation error, estimated by the step-halving change ``Δ_h``:
+  ``u = sqrt(u_fit² + Δ_h²)`` (DOP853's error falls by ``2⁸`` or more when the
+  step is halved, so ``Δ_h`` is the reference run's error).
+* **step convergence**: halving the step changes ``σ`` by less than 0.5 %
+  (absolute rows: by at most 0.5 % of ``1e-8 |λ|``, the tolerance at the
+  threshold of absolute judgement — a discretisation error of 3e-10 per
+  cycle).
+* **linearity (amplitude criterion)**: halving ``A`` changes ``σ`` by no more
+  than the combined uncertainty of the two fits, ``3 sqrt(u₁² + u₂²)``
+  (coverage factor 3: a difference of two estimates with standard errors
+  ``u₁, u₂`` exceeds ``sqrt(u₁² + u₂²)`` by chance in a third of all cases).
+  ``A = 1e-4 (h1 - h0)``: the largest nonlinear term, the ``3/2`` power of the
+  compression in the bedding force, is then ~1e-4 of the linear one, and
+  double precision still resolves the dynamic part of the ~5e5 N nip force
+  to ~1e-11.
+
+Examples
+--------
+>>> from calstudy.models import get_model
+>>> model = get_model("single-slip")
+>>> result = verify(model, {"damped": model.parameters(dx=400.0, dy=400.0)}, modes=[0], periods=4)
+>>> int(result.table["growth_rate_pass"].values[0]), int(result.table["frequency_pass"].values[0])
+(1, 1)
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from .eigen import Eigenanalysis, eigenanalysis
+from .extraction import HARMONICS, ModalFit, extract_mode
+from .linearization import linearize
+from .models import NipModel
+from .parameters import Parameters
+from .simulation import INTEGRATOR, STABILITY_THETA, STEPS_PER_PERIOD, Run, modal_run, modal_time_step, simulate
+
+__all__ = [
+    "AMPLITUDE_RATIO",
+    "COLUMNS",
+    "FREQUENCY_TOLERANCE",
+    "GROWTH_RATE_TOLERANCE",
+    "PERIODS",
+    "TINY_DAMPING_RATIO",
+    "Verification",
+    "table_records",
+    "verify",
+]
+
+log = logging.getLogger(__name__)
+
+#: Initial amplitude relative to the compression ``h1 - h0``.
+AMPLITUDE_RATIO = 1e-4
+#: Whole periods of the excited mode in each reference run (at least).
+PERIODS = 12
+#: Targets (issue 4): frequencies within 0.01 %, growth rates within 0.5 %.
+FREQUENCY_TOLERANCE = 1e-4
+GROWTH_RATE_TOLERANCE = 5e-3
+#: Below ``|σ_lin| <= TINY_DAMPING_RATIO |λ|`` growth rates are judged absolutely.
+TINY_DAMPING_RATIO = 1e-8
+#: Coverage factor of the absolute comparisons.
+COVERAGE = 3.0
+
+#: Columns of the verification table, in order (``reports/verification.csv``).
+COLUMNS: dict[str, tuple[str, str]] = {
+    "model": ("1", "model"),
+    "case": ("1", "parameter point"),
+    "mode": ("1", "mode index (eigenvalues with Im >= 0, ascending frequency)"),
+    "frequency_linear_hz": ("Hz", "frequency of the linearised model"),
+    "frequency_nonlinear_hz": ("Hz", "frequency extracted from the nonlinear simulation"),
+    "growth_rate_linear": ("1/s", "growth rate of the linearised model"),
+    "growth_rate_nonlinear": ("1/s", "growth rate extracted from the nonlinear simulation"),
+    "growth_rate_uncertainty": (
+        "1/s",
+        "uncertainty of the extracted growth rate: fit uncertainty and discretisation error (step-halving change) combined",
+    ),
+    "growth_rate_fit_uncertainty": ("1/s", "uncertainty of the growth-rate fit alone"),
+    "frequency_uncertainty_hz": ("Hz", "uncertainty of the extracted frequency"),
+    "frequency_relative_difference": ("1", "(f_nonlinear - f_linear)/f_linear"),
+    "growth_rate_difference": ("1/s", "sigma_nonlinear - sigma_linear"),
+    "growth_rate_relative_difference": ("1", "(sigma_nonlinear - sigma_linear)/|sigma_linear| (NaN where judged absolutely)"),
+    "growth_rate_relative_uncertainty": ("1", "uncertainty/|sigma_linear| (NaN where judged absolutely)"),
+    "growth_rate_judged_absolutely": ("1", "1 where |sigma_linear| <= 1e-8 |lambda|: compared against 3 x uncertainty"),
+    "frequency_pass": ("1", "1 if the frequencies agree within 0.01 %"),
+    "growth_rate_pass": ("1", "1 if the growth rates agree within 0.5 % (or 3 x uncertainty where judged absolutely)"),
+    "uncertainty_pass": ("1", "1 if the growth-rate uncertainty is below a tenth of the 0.5 % tolerance"),
+    "growth_rate_half_step": ("1/s", "growth rate with the time step halved (first half of the reference window)"),
+    "growth_rate_same_window": ("1/s", "reference growth rate over the window of the halved-step run"),
+    "growth_rate_step_change": ("1", "relative change of sigma when the step is halved (absolute, 1/s, where judged absolutely)"),
+    "frequency_step_change": ("1", "relative change of the frequency when the step is halved"),
+    "step_converged": (
+        "1",
+        "1 if halving the step changes sigma by < 0.5 % (where judged absolutely: by <= 0.5 % of 1e-8 |lambda|)",
+    ),
+    "growth_rate_half_amplitude": ("1/s", "growth rate with the initial amplitude halved"),
+    "growth_rate_half_amplitude_uncertainty": ("1/s", "uncertainty of the growth rate with the amplitude halved"),
+    "growth_rate_amplitude_change": ("1/s", "sigma(amplitude/2) - sigma(amplitude)"),
+    "frequency_amplitude_change": ("1", "relative change of the frequency when the amplitude is halved"),
+    "amplitude_linear": ("1", "1 if halving the amplitude changes sigma by <= 3 x the combined uncertainty"),
+    "amplitude": ("m", "initial amplitude max |q(0)|"),
+    "time_step": ("s", "integration time step of the reference run"),
+    "duration": ("s", "simulated time of the reference run"),
+    "periods": ("1", "whole periods fitted in the reference run"),
+    "condition_number": ("1", "eigenvalue condition number of the linearised model"),
+    "log_residual_rms": ("1", "RMS residual of the log-amplitude fit (reference run)"),
+}
+
+_INT_COLUMNS = {
+    "mode",
+    "growth_rate_judged_absolutely",
+    "frequency_pass",
+    "growth_rate_pass",
+    "uncertainty_pass",
+    "step_converged",
+    "amplitude_linear",
+    "periods",
+}
+_STR_COLUMNS = {"model", "case"}
+
+
+@dataclass(frozen=True)
+class Verification:
+    """The verification rows and the trajectories behind them.
+
+    Attributes
+    ----------
+    table
+        One row per (case, mode), dimension ``row``; the columns of
+        :data:`COLUMNS` plus attributes stating the criteria.
+    trajectories
+        Every simulated run (shared trajectory format); its attributes
+        ``case``, ``mode`` and ``variant`` (``reference``, ``half-amplitude``,
+        ``half-step``) say which row and check it belongs to.
+    fits
+        The extraction of each trajectory, in the same order.
+    wall_time
+        Seconds spent (linearisation, simulation and extraction).
+    """
+
+    table: xr.Dataset
+    trajectories: list[xr.Dataset]
+    fits: list[ModalFit]
+    wall_time: float
+
+
+def _oscillatory(eig: Eigenanalysis, mode: int) -> bool:
+    lam = eig.eigenvalues[mode]
+    return bool(abs(lam.imag) > 1e-9 * abs(lam))
+
+
+def _runs(
+    model: NipModel, case: str, p: Parameters, eig: Eigenanalysis, modes: Sequence[int], amplitude: float, steps_per_period: float
+) -> list[Run]:
+    runs = []
+    for j in modes:
+        h = modal_time_step(eig, j, steps_per_period, STABILITY_THETA)
+        runs.append(modal_run(model, p, eig, j, amplitude, case=case, time_step=h, variant="reference"))
+        runs.append(modal_run(model, p, eig, j, 0.5 * amplitude, case=case, time_step=h, variant="half-amplitude"))
+        runs.append(modal_run(model, p, eig, j, amplitude, case=case, time_step=0.5 * h, variant="half-step"))
+    return runs
+
+
+def verify(
+    model: NipModel,
+    cases: Mapping[str, Parameters | Mapping[str, float]],
+    modes: Sequence[int] | None = None,
+    *,
+    amplitude_ratio: float = AMPLITUDE_RATIO,
+    periods: int = PERIODS,
+    steps_per_period: float = STEPS_PER_PERIOD,
+    harmonics: int = HARMONICS,
+) -> Verification:
+    """Verify the linear eigenvalues of ``model`` at each case by nonlinear simulation.
+
+    All cases and modes are integrated in one batch.
+
+    Parameters
+    ----------
+    model
+        The nip model.
+    cases
+        Name → parameter point (a :class:`Parameters` or overrides of the defaults).
+    modes
+        Mode indices (default: all, including the ~200 Hz pair). Modes
+        without oscillation (real eigenvalues) are skipped and listed in the
+        table's ``skipped_modes`` attribute.
+    amplitude_ratio
+        Initial amplitude relative to ``h1 - h0``.
+    periods
+        Whole periods of the excited mode in every reference run (at least);
+        the half-step runs cover half as many.
+    steps_per_period, harmonics
+        Integration step (per period of the excited mode) and harmonics
+        fitted as nuisance terms by the extraction.
+    """
+    if periods < 4:
+        raise ValueError(f"periods = {periods} is not allowed: periods must be >= 4 (the half-step run fits half of them)")
+    if not cases:
+        raise ValueError("cases = {} is not allowed: give at least one parameter point")
+    started = time.perf_counter()
+    n = len(model.dofs)
+    runs: list[Run] = []
+    eigs: dict[str, Eigenanalysis] = {}
+    skipped: list[str] = []
+    for case, given in cases.items():
+        p = given if isinstance(given, Parameters) else model.parameters(dict(given))
+        if p.shape:
+            raise ValueError(f"case {case!r}: a single parameter point is needed, got arrays of shape {p.shape}")
+        eig = eigenanalysis(linearize(model, p))
+        eigs[case] = eig
+        wanted = list(range(n)) if modes is None else [int(j) for j in modes]
+        for j in wanted:
+            if not 0 <= j < n:
+                raise ValueError(f"mode = {j} is not allowed: mode must be in 0..{n - 1} for {model.name}")
+        ok = [j for j in wanted if _oscillatory(eig, j)]
+        skipped += [f"{case}:{j}" for j in wanted if j not in ok]
+        amplitude = amplitude_ratio * float(p.h1 - p.h0)
+        runs += _runs(model, case, p, eig, ok, amplitude, steps_per_period)
+    # steps so that every reference run covers `periods` whole periods (+1 sample of margin)
+    per_period = [
+        2.0 * math.pi / abs(eigs[r.case].eigenvalues[r.mode].imag) / r.time_step for r in runs if r.variant == "reference"
+    ]
+    n_steps = math.ceil(periods * max(per_period) * (1.0 + 1e-6)) + 1
+    log.info("%s: verifying %d case(s), %d run(s), %d steps each", model.name, len(cases), len(runs), n_steps)
+    trajectories = simulate(model, runs, n_steps, label=f"verification {model.name}")
+    fits = []
+    for run, ds in zip(runs, trajectories, strict=True):
+        ds.attrs["run_id"] = f"{model.name}__{run.case}__mode{run.mode}__{run.variant}"
+        fits.append(extract_mode(ds, eigs[run.case], run.mode, harmonics=harmonics))
+    rows = []
+    by_key = {(r.case, r.mode, r.variant): (r, ds, f) for r, ds, f in zip(runs, trajectories, fits, strict=True)}
+    for case, eig in eigs.items():
+        for j in range(n):
+            if (case, j, "reference") not in by_key:
+                continue
+            rows.append(_row(model, case, j, eig, by_key, harmonics))
+    table = _table(rows)
+    table.attrs.update(
+        model=model.name,
+        integrator=INTEGRATOR,
+        steps_per_period=float(steps_per_period),
+        stability_theta=float(STABILITY_THETA),
+        amplitude_criterion=(
+            f"initial amplitude max|q(0)| = {amplitude_ratio:g} x (h1 - h0) along Re(x_j); linear if halving it changes "
+            "sigma by no more than 3 sqrt(u1^2 + u2^2), the combined uncertainty of the two fits with coverage factor 3"
+        ),
+        frequency_tolerance=FREQUENCY_TOLERANCE,
+        growth_rate_tolerance=GROWTH_RATE_TOLERANCE,
+        absolute_judgement=(
+            f"where |sigma_linear| <= {TINY_DAMPING_RATIO:g} |lambda| (zero to working precision, e.g. undamped single-roller "
+            f"models) the growth rate passes if |sigma_nonlinear - sigma_linear| <= {COVERAGE:g} x uncertainty; relative "
+            "differences are NaN there"
+        ),
+        step_criterion=(
+            "the run with half the time step covers the first half of the reference window; sigma from both over that "
+            f"window must differ by < 0.5 % (absolute rows: by <= 0.5 % of {TINY_DAMPING_RATIO:g} |lambda|); the "
+            "difference, an estimate of the discretisation error, is combined with the fit uncertainty in "
+            "growth_rate_uncertainty"
+        ),
+        uncertainty_method=(
+            "max(standard error for lag-1-correlated residuals, standard error for white plus random-walk residuals, "
+            f"|sigma_first_half - sigma_second_half|/2); least-squares fit of log|eta| and arg(eta) over whole periods with "
+            f"{harmonics} amplitude-modulated harmonics of the mode as nuisance terms; "
+            "eta = y^H B z (left-eigenvector projection)"
+        ),
+        steps=int(n_steps),
+        skipped_modes=", ".join(skipped) if skipped else "none",
+    )
+    wall = time.perf_counter() - started
+    table.attrs["wall_time_s"] = float(wall)
+    log.info("%s: verification done in %.1f s", model.name, wall)
+    return Verification(table=table, trajectories=trajectories, fits=fits, wall_time=wall)
+
+
+def _rel(a: float, b: float) -> float:
+    return (a - b) / abs(b)
+
+
+def _row(model: NipModel, case: str, j: int, eig: Eigenanalysis, by_key: Mapping, harmonics: int) -> dict[str, Any]:
+    ref_run, ref_ds, ref = by_key[(case, j, "reference")]
+    _, _, half_amp = by_key[(case, j, "half-amplitude")]
+    _, _, half_step = by_key[(case, j, "half-step")]
+    lam = complex(eig.eigenvalues[j])
+    f_lin = lam.imag / (2.0 * np.pi)
+    sigma_lin = lam.real
+    absolute = abs(sigma_lin) <= TINY_DAMPING_RATIO * abs(lam)
+    # the reference run over the half-step run's window (same whole periods)
+    same = extract_mode(ref_ds, eig, j, periods=half_step.periods, harmonics=harmonics)
+    u_fit = ref.growth_rate_uncertainty
+    step_change = half_step.growth_rate - same.growth_rate
+    # DOP853's error falls by 2^8 or more when h is halved: the change estimates the reference run's discretisation error
+    u = math.hypot(u_fit, step_change)
+    d_sigma = ref.growth_rate - sigma_lin
+    amp_change = half_amp.growth_rate - ref.growth_rate
+    amp_bound = COVERAGE * math.hypot(u_fit, half_amp.growth_rate_uncertainty)
+    if absolute:
+        growth_pass = abs(d_sigma) <= COVERAGE * u
+        step_ok = abs(step_change) <= GROWTH_RATE_TOLERANCE * TINY_DAMPING_RATIO * abs(lam)
+        unc_ok = True
+        rel_d = rel_u = math.nan
+        step_metric = step_change
+    else:
+        growth_pass = abs(d_sigma) <= GROWTH_RATE_TOLERANCE * abs(sigma_lin)
+        step_ok = abs(step_change) < GROWTH_RATE_TOLERANCE * abs(sigma_lin)
+        unc_ok = u <= 0.1 * GROWTH_RATE_TOLERANCE * abs(sigma_lin)
+        rel_d = d_sigma / abs(sigma_lin)
+        rel_u = u / abs(sigma_lin)
+        step_metric = step_change / abs(sigma_lin)
+    f_rel = _rel(ref.frequency_hz, f_lin)
+    return {
+        "model": model.name,
+        "case": case,
+        "mode": j,
+        "frequency_linear_hz": f_lin,
+        "frequency_nonlinear_hz": ref.frequency_hz,
+        "growth_rate_linear": sigma_lin,
+        "growth_rate_nonlinear": ref.growth_rate,
+        "growth_rate_uncertainty": u,
+        "growth_rate_fit_uncertainty": u_fit,
+        "frequency_uncertainty_hz": ref.frequency_uncertainty_hz,
+        "frequency_relative_difference": f_rel,
+        "growth_rate_difference": d_sigma,
+        "growth_rate_relative_difference": rel_d,
+        "growth_rate_relative_uncertainty": rel_u,
+        "growth_rate_judged_absolutely": int(absolute),
+        "frequency_pass": int(abs(f_rel) <= FREQUENCY_TOLERANCE),
+        "growth_rate_pass": int(growth_pass),
+        "uncertainty_pass": int(unc_ok),
+        "growth_rate_half_step": half_step.growth_rate,
+        "growth_rate_same_window": same.growth_rate,
+        "growth_rate_step_change": step_metric,
+        "frequency_step_change": _rel(half_step.frequency_hz, same.frequency_hz),
+        "step_converged": int(step_ok),
+        "growth_rate_half_amplitude": half_amp.growth_rate,
+        "growth_rate_half_amplitude_uncertainty": half_amp.growth_rate_uncertainty,
+        "growth_rate_amplitude_change": amp_change,
+        "frequency_amplitude_change": _rel(half_amp.frequency_hz, ref.frequency_hz),
+        "amplitude_linear": int(abs(amp_change) <= amp_bound),
+        "amplitude": ref_run.amplitude,
+        "time_step": ref_run.time_step,
+        "duration": float(ref_ds["time"].values[-1]),
+        "periods": ref.periods,
+        "condition_number": float(eig.condition[j]),
+        "log_residual_rms": ref.log_residual_rms,
+    }
+
+
+def _table(rows: list[dict[str, Any]]) -> xr.Dataset:
+    data = {}
+    for key, (units, long_name) in COLUMNS.items():
+        values = [row[key] for row in rows]
+        if key in _STR_COLUMNS:
+            arr = np.array(values, dtype=str)
+        elif key in _INT_COLUMNS:
+            arr = np.array(values, dtype=np.int32 if key in ("mode", "periods") else np.int8)
+        else:
+            arr = np.array(values, dtype=float)
+        data[key] = ("row", arr, {"units": units, "long_name": long_name})
+    return xr.Dataset(data, coords={"row": ("row", np.arange(len(rows)), {"units": "1", "long_name": "table row"})})
+
+
+def table_records(table: xr.Dataset) -> list[dict[str, Any]]:
+    """The rows as dicts in :data:`COLUMNS` order (e.g. for ``csv.DictWriter``)."""
+    out = []
+    for i in range(table.sizes["row"]):
+        rec = {}
+        for key in COLUMNS:
+            v = table[key].values[i]
+            rec[key] = v.item() if hasattr(v, "item") else v
+        out.append(rec)
+    return out

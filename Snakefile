@@ -1,0 +1,30 @@
+# calstudy — the study pipeline: config -> parameter grids -> eigenanalysis datasets -> figures -> report.
+#
+#   snakemake -j2 reports                              # the full default study (config/config.yaml)
+#   snakemake -j2 reports --configfile config/ci.yaml  # the same study, coarse (CI)
+#
+# One .smk per step under workflow/rules/, thin scripts under workflow/scripts/ (each also
+# runnable on its own, see its --help), the configuration schema in workflow/schemas/.
+# Paths to the repository's own files are resolved from workflow.basedir, so the workflow
+# runs from any working directory (--directory/-d): results/, reports/, logs/ and
+# benchmarks/ are written below the working directory.
+
+import os
+
+from snakemake.utils import min_version
+
+min_version("9.0")
+
+
+configfile: os.path.join(workflow.basedir, "config", "config.yaml")
+
+
+report: "workflow/report/workflow.rst"
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/grid.smk"
+include: "workflow/rules/linear.smk"
+include: "workflow/rules/nominal.smk"
+include: "workflow/rules/figures.smk"
+include: "workflow/rules/report.smk"

@@ -1,0 +1,44 @@
+# calstudy — the same study as config/config.yaml, coarse (CI: the whole pipeline in well under a minute).
+# Given with --configfile, it is merged over config/config.yaml (mappings merged, lists replaced),
+# so it names every sweep of the default study and replaces each one's axes.
+sweeps:
+  damping:
+    axes:
+      - {name: d_scale, keys: [d1x, d1y, d2x, d2y], relative: true, long_name: "bearing damping d/d0", units: "1",
+         spacing: linear, start: 0.0, stop: 4.0, num: 17}
+  bedding:
+    axes:
+      - {name: kby_scale, keys: [kby], relative: true, long_name: "paper bedding stiffness k_by/k_by0", units: "1",
+         spacing: linear, start: 0.25, stop: 4.0, num: 16}
+  damping_log:
+    axes:
+      - {name: d_scale, keys: [d1x, d1y, d2x, d2y], relative: true, long_name: "bearing damping d/d0", units: "1",
+         spacing: log, start: 1.0e-8, stop: 10.0, num: 19}
+  frequency_ratio:
+    axes:
+      - {name: omega2_scale, keys: [omega2], relative: true, long_name: "lower roller frequency ω2/ω2,0", units: "1",
+         spacing: linear, start: 0.4, stop: 1.6, num: 25}
+  friction:
+    axes:
+      - {name: mu_value, keys: [mu], relative: false, long_name: "friction coefficient µ", units: "1",
+         spacing: linear, start: 0.0, stop: 1.0, num: 11}
+  slip_upper:
+    axes:
+      - {name: slip1_value, keys: [slip1], relative: false, long_name: "upper roller slip ratio Ω1 r1/v - 1", units: "1",
+         spacing: linear, start: -5.0e-4, stop: 5.0e-4, num: 20}
+  stick_shear:
+    axes:
+      - {name: kbx_scale, keys: [kbx], relative: true, long_name: "shear bedding k_bx/k_bx0", units: "1",
+         spacing: log, start: 0.01, stop: 100.0, num: 9}
+  damping_bedding:
+    axes:
+      - {name: d_scale, keys: [d1x, d1y, d2x, d2y], relative: true, long_name: "bearing damping d/d0", units: "1",
+         spacing: log, start: 1.0e-8, stop: 10.0, num: 10}
+      - {name: kby_scale, keys: [kby], relative: true, long_name: "k_by/k_by0", units: "1",
+         spacing: log, start: 0.1, stop: 10.0, num: 9}
+  frequency_ratio_damping:
+    axes:
+      - {name: omega2_scale, keys: [omega2], relative: true, long_name: "lower roller frequency ω2/ω2,0", units: "1",
+         spacing: linear, start: 0.4, stop: 1.6, num: 13}
+      - {name: d_scale, keys: [d1x, d1y, d2x, d2y], relative: true, long_name: "bearing damping d/d0", units: "1",
+         spacing: log, start: 1.0e-8, stop: 10.0, num: 10}

@@ -1,0 +1,30 @@
+# Global profile for a SLURM cluster (snakemake-executor-plugin-slurm, pinned in requirements-lock.txt):
+#
+#   snakemake --profile profiles/slurm --workflow-profile none --configfile my-large-study.yaml reports
+#
+# (--workflow-profile none: do not also apply the local profiles/default/.)
+# Large sweeps: set `chunks:` in the config (globally or per sweep) so that each linear_chunk job
+# gets ~10^4-10^5 grid points (~3500 points/s per core for the two-roller model); the merge (rule
+# `linear`) holds the whole sweep in memory (~0.5 GB per 10^6 points of a four-dof model).
+executor: slurm
+jobs: 200
+latency-wait: 60
+retries: 1
+rerun-incomplete: true
+printshellcmds: true
+default-resources:
+  # slurm_account: "my_account"   # set your account here (or leave it to the plugin's guess)
+  slurm_partition: "compute"      # your partition
+  mem_mb: 2000
+  runtime: 20                     # minutes
+  cpus_per_task: 1
+set-resources:
+  linear_chunk:
+    mem_mb: 4000
+    runtime: 60
+  linear:
+    mem_mb: 16000
+    runtime: 120
+  reports:
+    mem_mb: 4000
+    runtime: 20

@@ -1,0 +1,484 @@
+"""The study report as one self-contained HTML page (figures embedded), built from a list of sections.
+
+Pure: every function takes datasets, bytes and strings and returns HTML text; the
+workflow script (``workflow/scripts/report.py``) reads the inputs and writes the file.
+:func:`build_report` joins :class:`Section` objects in the given order, with a table
+of contents; the builders below make the standard sections (nominal eigenvalue
+tables, figures, the claims table, the further sweeps, the errata, provenance) and
+:func:`table_section` / :func:`markdown_section` the generic ones a later stage adds
+(e.g. the nonlinear verification table).
+
+Numbers in the nominal tables carry their full value in a ``data-value`` attribute
+(the shown text is rounded), so a reader — or a test — can compare them with
+``calstudy eig --format json``.
+
+Examples
+--------
+>>> html = build_report("t", [Section("a", "A", "<p>x</p>")])
+>>> html.startswith("<!DOCTYPE html>") and 'id="a"' in html
+True
+>>> markdown_to_html("**E1** — `v = 800/60` m/s")
+'<p><strong>E1</strong> — <code>v = 800/60</code> m/s</p>'
+"""
+
+from __future__ import annotations
+
+import base64
+import csv
+import html
+import io
+import json
+import math
+import re
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from .claims import NOT_REPRODUCED, PARTLY, REPRODUCED, Claim
+
+__all__ = [
+    "FigureItem",
+    "Provenance",
+    "Section",
+    "build_report",
+    "claims_section",
+    "errata_section",
+    "figures_section",
+    "markdown_section",
+    "markdown_to_html",
+    "nominal_section",
+    "provenance_section",
+    "summary_section",
+    "sweeps_section",
+    "table_section",
+]
+
+
+@dataclass(frozen=True)
+class Section:
+    """One section of the report: an anchor id, a title (table of contents) and its HTML body."""
+
+    id: str
+    title: str
+    body: str
+
+
+@dataclass(frozen=True)
+class FigureItem:
+    """A figure to embed.
+
+    Attributes
+    ----------
+    title, caption
+        Shown above and below the image (caption: plain text).
+    image
+        PNG (or SVG) bytes, embedded base64.
+    mime
+        ``image/png`` or ``image/svg+xml``.
+    links
+        Related files by label (vector copy, dataset), shown as relative links.
+    """
+
+    title: str
+    caption: str
+    image: bytes
+    mime: str = "image/png"
+    links: Mapping[str, str] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class Provenance:
+    """Where the numbers come from and how to regenerate them.
+
+    Attributes
+    ----------
+    calstudy_version, config_sha256
+        Version of the package and SHA-256 of the validated configuration.
+    package_versions
+        Versions of Python and the packages behind the results.
+    commands
+        ``(what, command)`` pairs that regenerate the report and its numbers.
+    datasets
+        One mapping per dataset: ``path``, ``config_sha256``, ``history``, ``calstudy_version``.
+    config_text
+        The validated configuration (defaults filled in) as text.
+    """
+
+    calstudy_version: str
+    config_sha256: str
+    package_versions: Mapping[str, str]
+    commands: Sequence[tuple[str, str]]
+    datasets: Sequence[Mapping[str, str]]
+    config_text: str
+
+
+_CSS = """
+body{font-family:system-ui,-apple-system,"Segoe UI",Roboto,sans-serif;max-width:1180px;margin:0 auto;padding:0 1.2em 3em;
+color:#1d1d1f;line-height:1.45}
+h1{margin-top:1.2em}h2{border-bottom:2px solid #ddd;padding-bottom:.2em;margin-top:2.2em}h3{margin-top:1.6em}
+table{border-collapse:collapse;margin:.6em 0 1.2em;font-size:.92em}
+th,td{border:1px solid #d0d0d0;padding:.3em .55em;vertical-align:top;text-align:left}
+th{background:#f3f3f3}td.num{text-align:right;font-variant-numeric:tabular-nums;white-space:nowrap}
+code{background:#f4f4f4;padding:0 .2em;border-radius:3px;font-size:.92em}
+pre{background:#f6f6f6;padding:.7em;overflow-x:auto;font-size:.85em;border-radius:4px}
+figure{margin:1.2em 0 2em}figure img{max-width:100%;border:1px solid #e2e2e2}
+figcaption{font-size:.92em;color:#333;margin-top:.4em}
+.verdict{font-weight:600;padding:.1em .45em;border-radius:4px;white-space:nowrap}
+.v-reproduced{background:#d7f2dc;color:#0b5d1e}.v-partly{background:#fff1c2;color:#6b4f00}
+.v-not-reproduced{background:#fbd5d5;color:#8a1010}
+nav ol{columns:2;font-size:.95em}.small{font-size:.88em;color:#444}details{margin:.5em 0}
+.links a{margin-right:1em}
+"""
+
+
+def _e(text: Any) -> str:
+    return html.escape(str(text), quote=True)
+
+
+def _num(value: float, fmt: str, key: str = "") -> str:
+    v = float(value)
+    shown = "NaN" if not math.isfinite(v) else format(v, fmt)
+    attr = f' data-key="{_e(key)}"' if key else ""
+    return f'<td class="num"{attr} data-value="{v!r}">{shown}</td>'
+
+
+def _verdict(verdict: str) -> str:
+    cls = {REPRODUCED: "v-reproduced", PARTLY: "v-partly", NOT_REPRODUCED: "v-not-reproduced"}.get(verdict, "")
+    return f'<span class="verdict {cls}">{_e(verdict)}</span>'
+
+
+def build_report(title: str, sections: Sequence[Section], *, subtitle: str = "") -> str:
+    """The whole page: title, table of contents, then the sections in order."""
+    ids = [s.id for s in sections]
+    if len(set(ids)) != len(ids):
+        raise ValueError(f"section ids must be unique, got {ids}")
+    toc = "".join(f'<li><a href="#{_e(s.id)}">{_e(s.title)}</a></li>' for s in sections)
+    body = "\n".join(f'<section id="{_e(s.id)}">\n<h2>{_e(s.title)}</h2>\n{s.body}\n</section>' for s in sections)
+    sub = f'<p class="small">{subtitle}</p>' if subtitle else ""
+    return (
+        "<!DOCTYPE html>\n"
+        '<html lang="en">\n<head>\n<meta charset="utf-8">\n'
+        '<meta name="viewport" content="width=device-width, initial-scale=1">\n'
+        f"<title>{_e(title)}</title>\n<style>{_CSS}</style>\n</head>\n<body>\n"
+        f"<h1>{_e(title)}</h1>\n{sub}\n<nav><ol>{toc}</ol></nav>\n{body}\n</body>\n</html>\n"
+    )
+
+
+# -- standard sections --------------------------------------------------------------------
+
+
+def summary_section(claims: Sequence[Claim], *, text: str = "") -> Section:
+    """What is and is not reproduced, in one list (``text``: an optional paragraph of HTML after it)."""
+    items = "".join(f"<li>{_verdict(c.verdict)} — claim {c.number}: {_e(c.statement)}</li>" for c in claims)
+    counts = {v: sum(c.verdict == v for c in claims) for v in (REPRODUCED, PARTLY, NOT_REPRODUCED)}
+    head = (
+        f"<p>Of the paper's {len(claims)} statements about Figures 6–8: {counts[REPRODUCED]} reproduced, "
+        f"{counts[PARTLY]} partly, {counts[NOT_REPRODUCED]} not reproduced (details and evidence in "
+        '<a href="#claims">the claims table</a>).</p>'
+    )
+    return Section("summary", "Summary: what is reproduced", f"{head}<ul>{items}</ul>{text}")
+
+
+def nominal_section(nominals: Mapping[str, xr.Dataset], *, commands: Mapping[str, str] | None = None) -> Section:
+    """The eigenvalues (Im λ ≥ 0, ascending frequency) of every model at its nominal parameters."""
+    parts = [
+        "<p>Every model at its base parameters (config <code>models:</code>; empty = the paper's values). "
+        "σ = Re λ is the growth rate (positive: self-excited), f = Im λ/2π; ζ = −σ/|λ|; κ is the eigenvalue "
+        "condition number; |σ| below the round-off bound 100 ε κ |λ| is zero to working precision.</p>"
+    ]
+    for model, ds in nominals.items():
+        regime = json.loads(ds.attrs.get("regime", "{}"))
+        params = json.loads(ds.attrs.get("parameters", "{}"))
+        title = ds.attrs.get("title", "")
+        parts.append(f"<h3>{_e(model)}</h3>")
+        if title:
+            parts.append(f"<p>{_e(title)}. " + "; ".join(f"{_e(k)}: {_e(v)}" for k, v in regime.items()) + ".</p>")
+        rows = []
+        sigma = np.asarray(ds["growth_rate"].values, float)
+        tol = np.asarray(ds["growth_rate_tolerance"].values, float) if "growth_rate_tolerance" in ds else np.zeros_like(sigma)
+        labels = [str(v) for v in ds["mode_label"].values] if "mode_label" in ds else [""] * len(sigma)
+        for j in range(len(sigma)):
+            state = "unstable" if sigma[j] > tol[j] else "stable" if sigma[j] < -tol[j] else "marginal"
+            rows.append(
+                f"<tr><td>{j}</td><td>{_e(labels[j])}</td>"
+                + _num(sigma[j], ".6e", "growth_rate")
+                + _num(ds["frequency"].values[j], ".6f", "frequency_hz")
+                + _num(ds["damping_ratio"].values[j], ".6e", "damping_ratio")
+                + _num(ds["condition_number"].values[j], ".4g", "condition_number")
+                + f"<td>{state}</td></tr>"
+            )
+        parts.append(
+            f'<table id="nominal-{_e(model)}" class="nominal" data-model="{_e(model)}">'
+            "<thead><tr><th>mode</th><th>description</th>"
+            "<th>σ [1/s]</th><th>f [Hz]</th><th>ζ [1]</th><th>κ [1]</th><th>stability</th></tr></thead><tbody>"
+            + "".join(rows)
+            + "</tbody></table>"
+        )
+        if commands and model in commands:
+            parts.append(f'<p class="small">Regenerate: <code>{_e(commands[model])}</code></p>')
+        if params:
+            cells = "".join(f"<tr><td><code>{_e(k)}</code></td>{_num(v, '.6g')}</tr>" for k, v in params.items())
+            parts.append(f"<details><summary>parameters (SI units)</summary><table>{cells}</table></details>")
+    return Section("nominal", "Nominal eigenvalues of every model", "\n".join(parts))
+
+
+def _figure_html(item: FigureItem) -> str:
+    data = base64.b64encode(item.image).decode("ascii")
+    links = "".join(f'<a href="{_e(href)}">{_e(label)}</a>' for label, href in item.links.items())
+    return (
+        f"<figure><h3>{_e(item.title)}</h3>"
+        f'<img alt="{_e(item.title)}" src="data:{_e(item.mime)};base64,{data}">'
+        f"<figcaption>{_e(item.caption)}"
+        + (f'<div class="links small">{links}</div>' if links else "")
+        + "</figcaption></figure>"
+    )
+
+
+def figures_section(section_id: str, title: str, items: Sequence[FigureItem], *, intro: str = "") -> Section:
+    """Embedded figures (``intro``: HTML before them)."""
+    return Section(section_id, title, (f"<p>{intro}</p>" if intro else "") + "\n".join(_figure_html(i) for i in items))
+
+
+def claims_section(claims: Sequence[Claim], *, criteria: Mapping[str, Any] | None = None) -> Section:
+    """The table: each claim of the paper about Figures 6–8, the verdict and the evidence."""
+    rows = "".join(
+        f"<tr><td>{c.number}</td><td>{_e(c.statement)}<div class='small'>{_e(c.source)}</div></td>"
+        f"<td>{_verdict(c.verdict)}</td><td>{_e(c.evidence)}</td></tr>"
+        for c in claims
+    )
+    crit = ""
+    if criteria:
+        crit = (
+            "<p class='small'>Criteria (config <code>claims:</code>, fixed before looking at the results): "
+            + "; ".join(f"<code>{_e(k)}</code> = {_e(v)}" for k, v in criteria.items())
+            + ". A growth rate below its round-off bound counts as zero.</p>"
+        )
+    body = (
+        "<p>Each statement the paper makes about Figures 6–8, judged from the stored datasets "
+        "(the data behind the figures above).</p>"
+        f"<table id='claims-table'><thead><tr><th>#</th><th>the paper says</th><th>verdict</th><th>evidence</th></tr></thead>"
+        f"<tbody>{rows}</tbody></table>{crit}"
+    )
+    return Section("claims", "The paper's claims, point by point", body)
+
+
+def sweeps_section(datasets: Mapping[str, xr.Dataset], *, descriptions: Mapping[str, str] | None = None) -> Section:
+    """One row per sweep: question, grid, range of the largest growth rate, unstable points, critical values."""
+    rows = []
+    for name, ds in datasets.items():
+        axes = [d for d in ds["growth_rate"].dims if d != "mode"]
+        grid = " × ".join(
+            f"{_e(ds[a].attrs.get('long_name', a))} ∈ [{float(ds[a].min()):g}, {float(ds[a].max()):g}] ({ds.sizes[a]})"
+            for a in axes
+        )
+        smax = (
+            np.asarray(ds["max_growth_rate"].values, float)
+            if "max_growth_rate" in ds
+            else np.asarray(ds["growth_rate"].max("mode"))
+        )
+        sig = np.asarray(ds["growth_rate"].values, float)
+        tol = np.asarray(ds["growth_rate_tolerance"].values, float) if "growth_rate_tolerance" in ds else np.zeros_like(sig)
+        unstable = int(np.sum(np.any(sig > tol, axis=-1)))
+        if len(axes) == 1 and "critical_value" in ds:
+            labels = [str(v) for v in ds["mode_label"].values] if "mode_label" in ds else [str(m) for m in ds["mode"].values]
+            cv = np.asarray(ds["critical_value"].values, float)
+            crit = "; ".join(f"{_e(labels[j])}: {cv[j]:.6g}" for j in range(len(cv)) if np.isfinite(cv[j])) or "none"
+        elif len(axes) == 2:
+            crit = "boundary traced" if int(ds.attrs.get("boundary_found", 0)) else "no boundary (one sign everywhere)"
+        else:
+            crit = "—"
+        desc = (descriptions or {}).get(name, "")
+        rows.append(
+            f"<tr><td><code>{_e(name)}</code></td><td>{_e(ds.attrs.get('model', ''))}</td><td>{_e(desc)}</td><td>{grid}</td>"
+            + _num(np.nanmin(smax), ".4g")
+            + _num(np.nanmax(smax), ".4g")
+            + f"<td class='num'>{unstable} / {int(np.prod(sig.shape[:-1]))}</td><td>{crit}</td></tr>"
+        )
+    body = (
+        "<p>Every declared sweep (config <code>sweeps:</code>), with the largest growth rate σ_max over its grid, the number "
+        "of unstable grid points (σ above round-off) and where a growth rate crosses zero (root-finding between grid "
+        "points, not read off the grid).</p>"
+        "<table id='sweeps-table'><thead><tr><th>sweep</th><th>model</th><th>question</th><th>grid</th><th>min σ_max [1/s]</th>"
+        "<th>max σ_max [1/s]</th><th>unstable points</th><th>critical values</th></tr></thead><tbody>"
+        + "".join(rows)
+        + "</tbody></table>"
+    )
+    return Section("sweeps", "All sweeps at a glance", body)
+
+
+def table_section(section_id: str, title: str, csv_text: str, *, intro: str = "") -> Section:
+    """A CSV file as a table (e.g. a later stage's ``verification.csv``)."""
+    reader = list(csv.reader(io.StringIO(csv_text)))
+    if not reader:
+        return Section(section_id, title, f"<p>{intro}</p><p>(empty)</p>")
+    head, rows = reader[0], reader[1:]
+
+    def cell(v: str) -> str:
+        try:
+            float(v)
+        except ValueError:
+            return f"<td>{_e(v)}</td>"
+        return f'<td class="num">{_e(v)}</td>'
+
+    table = (
+        "<table><thead><tr>"
+        + "".join(f"<th>{_e(h)}</th>" for h in head)
+        + "</tr></thead><tbody>"
+        + "".join("<tr>" + "".join(cell(v) for v in r) + "</tr>" for r in rows)
+        + "</tbody></table>"
+    )
+    return Section(section_id, title, (f"<p>{intro}</p>" if intro else "") + table)
+
+
+def markdown_section(section_id: str, title: str, markdown: str, *, intro: str = "") -> Section:
+    """A markdown document rendered to HTML (its own top-level heading dropped)."""
+    text = re.sub(r"\A\s*# [^\n]*\n", "", markdown)
+    return Section(section_id, title, (f"<p>{intro}</p>" if intro else "") + markdown_to_html(text, heading_offset=1))
+
+
+def errata_section(markdown: str) -> Section:
+    """``docs/errata.md``: the paper's misprints and the forms the code uses."""
+    return markdown_section(
+        "errata",
+        "Errata: the paper's printed equations and the forms used",
+        markdown,
+        intro="From <code>docs/errata.md</code>; each entry names the test that decides it.",
+    )
+
+
+def provenance_section(prov: Provenance) -> Section:
+    """Versions, config hash, the commands that regenerate every number, the datasets' own provenance."""
+    versions = "".join(f"<tr><td>{_e(k)}</td><td>{_e(v)}</td></tr>" for k, v in prov.package_versions.items())
+    commands = "".join(f"<tr><td>{_e(what)}</td><td><code>{_e(cmd)}</code></td></tr>" for what, cmd in prov.commands)
+    datasets = "".join(
+        f"<tr><td><code>{_e(d.get('path', ''))}</code></td><td><code>{_e(d.get('config_sha256', '')[:12])}</code>"
+        f"{'' if d.get('config_sha256') == prov.config_sha256 else ' (an earlier config with the same inputs for this file)'}"
+        f"</td><td><code>{_e(d.get('history', ''))}</code></td></tr>"
+        for d in prov.datasets
+    )
+    body = (
+        f"<p>calstudy {_e(prov.calstudy_version)}; configuration SHA-256 <code>{_e(prov.config_sha256)}</code> "
+        "(canonical JSON of the validated configuration, <code>calstudy.io.netcdf.config_sha256</code>).</p>"
+        "<h3>Regenerate</h3><table><thead><tr><th>what</th><th>command (from the repository root)</th></tr></thead>"
+        f"<tbody>{commands}</tbody></table>"
+        "<h3>Datasets</h3><p class='small'>Every NetCDF file carries units and long_name on every variable and the global "
+        "attributes calstudy_version, config_sha256, history (the command that wrote it) and package_versions.</p>"
+        "<table><thead><tr><th>file</th><th>config_sha256</th><th>history</th></tr></thead>"
+        f"<tbody>{datasets}</tbody></table>"
+        f"<h3>Package versions</h3><table><tbody>{versions}</tbody></table>"
+        f"<details><summary>configuration (validated, defaults filled in)</summary><pre>{_e(prov.config_text)}</pre></details>"
+    )
+    return Section("provenance", "Provenance", body)
+
+
+# -- markdown ------------------------------------------------------------------------------------
+
+_INLINE_CODE = re.compile(r"`([^`]+)`")
+
+
+def _inline(text: str) -> str:
+    codes: list[str] = []
+
+    def keep(m: re.Match[str]) -> str:
+        codes.append(f"<code>{_e(m.group(1))}</code>")
+        return f"\x00{len(codes) - 1}\x00"
+
+    text = _INLINE_CODE.sub(keep, text)
+    text = _e(text)
+    text = re.sub(r"\*\*(.+?)\*\*", r"<strong>\1</strong>", text)
+    text = re.sub(r"(?<![\w*])\*(?!\s)(.+?)(?<!\s)\*(?![\w*])", r"<em>\1</em>", text)
+    text = re.sub(r"\[([^\]]+)\]\(([^)\s]+)\)", r'<a href="\2">\1</a>', text)
+    return re.sub(r"\x00(\d+)\x00", lambda m: codes[int(m.group(1))], text)
+
+
+def _table(lines: list[str]) -> str:
+    def cells(line: str) -> list[str]:
+        return [c.strip() for c in line.strip().strip("|").split("|")]
+
+    head = cells(lines[0])
+    body = [cells(x) for x in lines[2:]]
+    return (
+        "<table><thead><tr>"
+        + "".join(f"<th>{_inline(c)}</th>" for c in head)
+        + "</tr></thead><tbody>"
+        + "".join("<tr>" + "".join(f"<td>{_inline(c)}</td>" for c in row) + "</tr>" for row in body)
+        + "</tbody></table>"
+    )
+
+
+def markdown_to_html(markdown: str, *, heading_offset: int = 0) -> str:
+    """Render the markdown the project's documents use: headings, paragraphs, lists, tables, code.
+
+    Supported: ``#`` headings (shifted down by ``heading_offset`` levels), paragraphs,
+    ``-``/``*``/``1.`` list items with indented continuation lines, pipe tables, fenced
+    code blocks, ``---`` rules, and inline code, bold, italics and links. Everything else
+    is escaped text.
+    """
+    lines = markdown.splitlines()
+    out: list[str] = []
+    i = 0
+    para: list[str] = []
+
+    def flush() -> None:
+        if para:
+            out.append(f"<p>{_inline(' '.join(s.strip() for s in para))}</p>")
+            para.clear()
+
+    while i < len(lines):
+        line = lines[i]
+        stripped = line.strip()
+        if stripped.startswith("```"):
+            flush()
+            j = i + 1
+            while j < len(lines) and not lines[j].strip().startswith("```"):
+                j += 1
+            out.append(f"<pre><code>{_e(chr(10).join(lines[i + 1 : j]))}</code></pre>")
+            i = j + 1
+            continue
+        m = re.match(r"^(#{1,6})\s+(.*)$", stripped)
+        if m:
+            flush()
+            level = min(6, len(m.group(1)) + heading_offset)
+            out.append(f"<h{level}>{_inline(m.group(2))}</h{level}>")
+            i += 1
+            continue
+        if re.fullmatch(r"-{3,}|\*{3,}", stripped):
+            flush()
+            out.append("<hr>")
+            i += 1
+            continue
+        if stripped.startswith("|") and i + 1 < len(lines) and re.fullmatch(r"\|?[\s:|-]+\|?", lines[i + 1].strip()):
+            flush()
+            j = i
+            while j < len(lines) and lines[j].strip().startswith("|"):
+                j += 1
+            out.append(_table(lines[i:j]))
+            i = j
+            continue
+        item = re.match(r"^(\s*)([-*]|\d+\.)\s+(.*)$", line)
+        if item and not para:
+            ordered = item.group(2)[0].isdigit()
+            tag = "ol" if ordered else "ul"
+            items: list[str] = []
+            while i < len(lines):
+                it = re.match(r"^(\s*)([-*]|\d+\.)\s+(.*)$", lines[i])
+                if it and (it.group(2)[0].isdigit()) == ordered:
+                    items.append(it.group(3).strip())
+                    i += 1
+                elif items and lines[i].startswith("  ") and lines[i].strip():
+                    items[-1] += " " + lines[i].strip()
+                    i += 1
+                else:
+                    break
+            out.append(f"<{tag}>" + "".join(f"<li>{_inline(t)}</li>" for t in items) + f"</{tag}>")
+            continue
+        if not stripped:
+            flush()
+        else:
+            para.append(line)
+        i += 1
+    flush()
+    return "\n".join(out)

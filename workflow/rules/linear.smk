@@ -1,0 +1,42 @@
+# Step 2 — linear stage: eigenanalysis over each grid, split into chunks (one job each, e.g. one
+# cluster job per chunk), then merged: modes tracked through the sweep, critical values located.
+# A sweep of one chunk (config chunks: 1) skips the chunk job: the merge computes it directly.
+
+
+rule linear_chunk:
+    input:
+        grid="results/grid/{sweep}.nc",
+    output:
+        temp("results/linear/{sweep}/chunk_{chunk}.nc"),
+    params:
+        chunks=lambda wildcards: chunk_count(wildcards.sweep),
+        configfiles=CONFIGFILES,
+    log:
+        "logs/linear/{sweep}/chunk_{chunk}.log",
+    benchmark:
+        "benchmarks/linear/{sweep}/chunk_{chunk}.tsv"
+    resources:
+        mem_mb=4000,
+        runtime=60,
+    script:
+        "../scripts/linear_chunk.py"
+
+
+rule linear:
+    input:
+        grid="results/grid/{sweep}.nc",
+        chunks=chunk_files,
+    output:
+        "results/linear/{sweep}.nc",
+    params:
+        compute=lambda wildcards: chunk_count(wildcards.sweep) == 1,
+        configfiles=CONFIGFILES,
+    log:
+        "logs/linear/{sweep}.log",
+    benchmark:
+        "benchmarks/linear/{sweep}.tsv"
+    resources:
+        mem_mb=8000,
+        runtime=60,
+    script:
+        "../scripts/linear.py"

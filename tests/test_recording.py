@@ -1,0 +1,255 @@
+"""Tests of calstudy.io.recording: what is read back from the .rrd equals the trajectory dataset."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pyarrow as pa
+import pytest
+import rerun as rr
+from rerun.chunk import RrdReader
+from test_scene import synthetic_trajectory
+
+from calstudy.io import recording
+from calstudy.io.recording import TrajectoryFormatError, recording_id, write_recording
+
+RERUN = Path(sys.executable).with_name("rerun")
+
+
+@pytest.fixture(autouse=True)
+def _strict_rerun():
+    before = rr.strict_mode()
+    rr.set_strict_mode(True)
+    yield
+    rr.set_strict_mode(before)
+
+
+def _read(path: Path) -> tuple[dict[str, dict[str, list]], dict[str, dict[str, list]]]:
+    """Temporal and static columns per entity: ``{entity: {column: [row values...]}}``, temporal rows in time order."""
+    temporal: dict[str, dict[str, list]] = {}
+    static: dict[str, dict[str, list]] = {}
+    for chunk in RrdReader(path).store().stream():
+        batch = chunk.to_record_batch()
+        entity = str(chunk.entity_path).lstrip("/")
+        names = [n for n in batch.schema.names if n != "rerun.controls.RowId"]
+        target = temporal if "sim_time" in names else static
+        cols = target.setdefault(entity, {})
+        for n in names:
+            col = batch.column(n)
+            if n == "sim_time":
+                cols.setdefault(n, []).extend(col.cast(pa.int64()).to_pylist())
+            else:
+                cols.setdefault(n, []).extend(col.to_pylist())
+    for cols in temporal.values():
+        order = np.argsort(cols["sim_time"], kind="stable")
+        for n in cols:
+            cols[n] = [cols[n][i] for i in order]
+    return temporal, static
+
+
+def _one(static, entity: str, component: str):
+    """The single value of a static component (Rerun stores each row as a list)."""
+    (row,) = static[entity][component]
+    (value,) = row
+    return value
+
+
+def _scalars(temporal, entity: str) -> np.ndarray:
+    return np.array(temporal[entity]["Scalars:scalars"], dtype=float)
+
+
+@pytest.fixture(scope="module")
+def written(tmp_path_factory):
+    """A two-roller trajectory that lifts off the paper for part of the time, and its recording."""
+    rr.set_strict_mode(True)
+    ds = synthetic_trajectory(amplitude=250e-6, duration=0.06, growth=-1.0)
+    assert 0 < int(ds["in_contact"].sum()) < ds.sizes["time"], "the fixture needs contact and lift-off"
+    path = tmp_path_factory.mktemp("rrd") / "two-roller.rrd"
+    factor = write_recording(ds, path)
+    temporal, static = _read(path)
+    return ds, path, factor, temporal, static
+
+
+def test_time_series_are_the_datasets_values_bit_for_bit_at_the_right_times(written):
+    # Rerun stores scalars as float64 and duration times as int64 nanoseconds.
+    ds, _, _, temporal, _ = written
+    t_ns = np.round(ds["time"].values * 1e9).astype(np.int64)
+    for var in ("q", "qdot"):
+        assert temporal[var]["sim_time"] == t_ns.tolist()
+        np.testing.assert_array_equal(_scalars(temporal, var), ds[var].transpose("time", "dof").values)
+    for j, dof in enumerate(ds["dof"].values):
+        entity = f"nip_force/{dof}"
+        assert temporal[entity]["sim_time"] == t_ns.tolist()
+        np.testing.assert_array_equal(_scalars(temporal, entity)[:, 0], ds["nip_force"].values[:, j])
+    frac = _scalars(temporal, "regime/s_stick_fraction")
+    np.testing.assert_array_equal(frac, ds["s_stick_fraction"].transpose("time", "roller").values)  # NaN where lifted off
+    assert np.isnan(frac).any() and np.isfinite(frac).any()
+    np.testing.assert_array_equal(_scalars(temporal, "regime/in_contact")[:, 0], ds["in_contact"].values)
+    np.testing.assert_array_equal(_scalars(temporal, "nip_geometry/h_min")[:, 0], ds["h_min"].values)
+    np.testing.assert_array_equal(_scalars(temporal, "nip_geometry/s_hat")[:, 0], ds["s_hat"].values)
+    # Times to within half a nanosecond of the dataset's.
+    assert np.max(np.abs(np.array(temporal["q"]["sim_time"]) * 1e-9 - ds["time"].values)) <= 0.5e-9
+
+
+def test_series_are_named_after_the_degrees_of_freedom(written):
+    ds, _, _, _, static = written
+    names = static["q"]["SeriesLines:names"][0]
+    assert names == [str(d) for d in ds["dof"].values]
+    assert static["nip_force/y2"]["SeriesLines:names"][0] == ["Q_y2"]
+
+
+def test_roller_circles_are_drawn_at_the_exaggerated_centres(written):
+    # The brief's drawing frame, written out here independently; Rerun's 2D y points down.
+    ds, _, factor, temporal, static = written
+    p = json.loads(ds.attrs["parameters"])
+    q = ds["q"].values
+    upper = np.stack([factor * q[:, 0], p["r1"] + p["h0"] / 2 + factor * q[:, 1]], axis=-1)
+    lower = np.stack([factor * q[:, 2], -(p["r2"] + p["h0"] / 2) - factor * q[:, 3]], axis=-1)
+    expected = np.stack([upper, lower], axis=1) * [1.0, -1.0]
+    centres = np.array(temporal["rollers/circles"]["Ellipses2D:centers"], dtype=float)
+    np.testing.assert_allclose(centres, expected, rtol=2**-23, atol=1e-9)  # float32 positions
+    half = np.array(static["rollers/circles"]["Ellipses2D:half_sizes"][0], dtype=float)
+    np.testing.assert_allclose(half, [[p["r1"]] * 2, [p["r2"]] * 2], rtol=2**-23)
+
+
+def test_exaggeration_and_versions_are_stated_in_the_recording(written):
+    ds, _, factor, _, static = written
+    p = json.loads(ds.attrs["parameters"])
+    largest = np.max(np.hypot(ds["q"].values[:, 0::2], ds["q"].values[:, 1::2]))
+    assert 0.045 * p["r1"] <= factor * largest <= 0.05 * p["r1"] * (1 + 1e-9)  # r1 < r2
+    text = _one(static, "info", "TextDocument:text")
+    assert f"displacements × **{factor:g}**" in text and f"rerun-sdk {rr.__version__}" in text
+    props = "__properties/calstudy"
+    assert _one(static, props, "exaggeration") == factor
+    assert _one(static, props, "rerun_sdk_version") == rr.__version__
+    assert _one(static, props, "model") == "two-roller" and _one(static, props, "mode") == ds.attrs["mode"]
+
+
+def test_nip_view_shows_the_paper_leaving_with_h_min(written):
+    # The drawn outline's downstream end is h_min apart (stretched by the thickness scale stated in the text).
+    ds, _, _, temporal, static = written
+    scale = _one(static, "__properties/calstudy", "thickness_scale")
+    outlines = temporal["nip/paper"]["LineStrips2D:strips"]
+    for i in range(0, ds.sizes["time"], 5):
+        outline = np.array(outlines[i][0], dtype=float)
+        n = (len(outline) - 1) // 2
+        # Downstream ends of the upper face (index n - 1) and of the lower face (index n, listed backwards);
+        # Rerun's y points down, so the lower face has the larger y.
+        gap = (outline[n, 1] - outline[n - 1, 1]) / scale
+        expected = float(ds["h_min"][i]) if ds["in_contact"][i] else json.loads(ds.attrs["parameters"])["h1"]
+        assert gap == pytest.approx(expected, rel=1e-5, abs=1e-9)
+
+
+def test_rerun_rrd_verify_accepts_the_file(written):
+    _, path, _, _, _ = written
+    out = subprocess.run(
+        [str(RERUN), "rrd", "verify", str(path)], capture_output=True, text=True, env={**os.environ, "CI": "1"}, timeout=120
+    )
+    assert out.returncode == 0, out.stderr
+
+
+def test_blueprint_is_embedded_with_2d_and_time_series_views(written):
+    _, path, _, _, _ = written
+    reader = RrdReader(path)
+    (bp,) = reader.blueprints()
+    kinds, timelines, bounds = set(), set(), 0
+    for chunk in reader.store(store=bp).stream():
+        batch = chunk.to_record_batch()
+        if "ViewBlueprint:class_identifier" in batch.schema.names:
+            kinds.update(v for row in batch.column("ViewBlueprint:class_identifier").to_pylist() for v in row)
+        if "TimePanelBlueprint:timeline" in batch.schema.names:
+            timelines.update(v for row in batch.column("TimePanelBlueprint:timeline").to_pylist() for v in row)
+        bounds += "VisualBounds2D:range" in batch.schema.names
+    assert {"2D", "TimeSeries"} <= kinds
+    assert bounds == 2
+    assert "sim_time" in timelines
+
+
+def test_recording_id_is_deterministic_from_model_case_and_mode(written):
+    ds, path, _, _, _ = written
+    (entry,) = RrdReader(path).recordings()
+    assert entry.recording_id == recording_id(ds)
+    again = synthetic_trajectory(duration=0.01)
+    assert recording_id(again) == recording_id(ds)  # same model, case, mode; other data
+    again.attrs["mode"] = 3
+    assert recording_id(again) != recording_id(ds)
+
+
+def test_stick_model_has_no_sticking_points_and_explicit_exaggeration_is_returned(tmp_path):
+    ds = synthetic_trajectory("two-roller-stick", duration=0.02)
+    assert np.all(np.isnan(ds["s_stick_fraction"].values))
+    path = tmp_path / "stick.rrd"
+    assert write_recording(ds, path, exaggeration=1234.0) == 1234.0
+    temporal, static = _read(path)
+    assert "regime/s_stick_fraction" not in temporal
+    assert not any(e.startswith("nip/sticking") for e in temporal)
+    assert "× **1234**" in _one(static, "info", "TextDocument:text")
+
+
+def test_single_roller_recording(tmp_path):
+    ds = synthetic_trajectory("single-slip", duration=0.02, frequency=17.3)
+    path = tmp_path / "single.rrd"
+    factor = write_recording(ds, path)
+    temporal, _ = _read(path)
+    np.testing.assert_array_equal(_scalars(temporal, "q"), ds["q"].values)
+    p = json.loads(ds.attrs["parameters"])
+    centres = np.array(temporal["rollers/circles"]["Ellipses2D:centers"], dtype=float)[:, 0, :]
+    expected = np.stack([factor * ds["q"].values[:, 0], -(p["r"] + p["h0"] + factor * ds["q"].values[:, 1])], axis=-1)
+    np.testing.assert_allclose(centres, expected, rtol=2**-23, atol=1e-9)
+
+
+def test_scene_every_thins_out_the_2d_views_only(tmp_path):
+    ds = synthetic_trajectory(duration=0.02)
+    path = tmp_path / "thin.rrd"
+    write_recording(ds, path, scene_every=4)
+    temporal, _ = _read(path)
+    assert len(temporal["q"]["sim_time"]) == ds.sizes["time"]
+    assert temporal["rollers/circles"]["sim_time"] == temporal["q"]["sim_time"][::4]
+    with pytest.raises(ValueError, match="scene_every"):
+        write_recording(ds, tmp_path / "bad.rrd", scene_every=0)
+
+
+def test_missing_variable_is_named_and_leaves_no_file(tmp_path):
+    ds = synthetic_trajectory(duration=0.01).drop_vars("q")
+    path = tmp_path / "out" / "missing.rrd"
+    with pytest.raises(TrajectoryFormatError, match="'q'"):
+        write_recording(ds, path)
+    assert not path.exists()
+    assert not path.parent.exists() or not any(path.parent.iterdir())
+
+
+@pytest.mark.parametrize(
+    ("edit", "named"),
+    [
+        (lambda ds: ds.assign_attrs(parameters="{not json"), "parameters"),
+        (lambda ds: ds.drop_attrs(deep=False), "model"),
+        (lambda ds: ds.assign_coords(dof=["a", "b", "c", "d"]), "dof"),
+        (lambda ds: ds.isel(time=[1, 0, 2]), "time"),
+    ],
+)
+def test_malformed_trajectories_are_refused_by_name(tmp_path, edit, named):
+    ds = edit(synthetic_trajectory(duration=0.01))
+    with pytest.raises(TrajectoryFormatError, match=named):
+        write_recording(ds, tmp_path / "bad.rrd")
+    assert not any(tmp_path.iterdir())
+
+
+def test_failure_while_logging_leaves_no_file_and_keeps_an_existing_one(tmp_path, monkeypatch):
+    ds = synthetic_trajectory(duration=0.01)
+    path = tmp_path / "run.rrd"
+    write_recording(ds, path)
+    before = path.read_bytes()
+
+    def boom(*args, **kwargs):
+        raise RuntimeError("disk full")
+
+    monkeypatch.setattr(recording, "_log", boom)
+    with pytest.raises(RuntimeError, match="disk full"):
+        write_recording(ds, path)
+    assert path.read_bytes() == before
+    assert [p.name for p in tmp_path.iterdir()] == ["run.rrd"]

@@ -176,8 +176,30 @@ def test_recording_id_is_deterministic_from_model_case_and_mode(written):
     assert entry.recording_id == recording_id(ds)
     again = synthetic_trajectory(duration=0.01)
     assert recording_id(again) == recording_id(ds)  # same model, case, mode; other data
+    assert recording_id(again.assign_attrs(variant="half-step")) != recording_id(ds)  # another run of the same mode
     again.attrs["mode"] = 3
     assert recording_id(again) != recording_id(ds)
+
+
+def test_a_simulated_trajectory_is_recorded(tmp_path):
+    # The producer's own format (calstudy.simulation), not this module's synthetic copy.
+    from calstudy.eigen import eigenanalysis
+    from calstudy.linearization import linearize
+    from calstudy.models import get_model
+    from calstudy.simulation import modal_run, simulate
+
+    model = get_model("two-roller")
+    p = model.parameters()
+    eig = eigenanalysis(linearize(model, p))
+    (ds,) = simulate(model, [modal_run(model, p, eig, mode=2, amplitude=1e-6, case="nominal")], n_steps=30)
+    path = tmp_path / "sim.rrd"
+    factor = write_recording(ds, path)
+    temporal, static = _read(path)
+    np.testing.assert_array_equal(_scalars(temporal, "q"), ds["q"].transpose("time", "dof").values)
+    np.testing.assert_array_equal(_scalars(temporal, "regime/s_stick_fraction"), ds["s_stick_fraction"].values)
+    assert _one(static, "__properties/calstudy", "exaggeration") == factor
+    (entry,) = RrdReader(path).recordings()
+    assert entry.recording_id == recording_id(ds)
 
 
 def test_stick_model_has_no_sticking_points_and_explicit_exaggeration_is_returned(tmp_path):
@@ -253,3 +275,26 @@ def test_failure_while_logging_leaves_no_file_and_keeps_an_existing_one(tmp_path
         write_recording(ds, path)
     assert path.read_bytes() == before
     assert [p.name for p in tmp_path.iterdir()] == ["run.rrd"]
+
+
+def _write_in_child(path: str) -> None:  # runs in a forked process
+    write_recording(synthetic_trajectory(duration=0.02), path)
+
+
+def test_a_forked_worker_leaves_a_complete_file(tmp_path):
+    # Snakemake and process pools write from child processes; the footer must be there when the child exits.
+    import multiprocessing
+
+    path = tmp_path / "forked.rrd"
+    child = multiprocessing.get_context("fork").Process(target=_write_in_child, args=(str(path),))
+    child.start()
+    child.join(60)
+    if child.is_alive():  # never leave a hung child behind
+        child.kill()
+        child.join()
+    assert child.exitcode == 0
+    out = subprocess.run(
+        [str(RERUN), "rrd", "verify", str(path)], capture_output=True, text=True, env={**os.environ, "CI": "1"}, timeout=120
+    )
+    assert out.returncode == 0, out.stderr
+    assert RrdReader(path).store().summary()  # has a manifest (footer)

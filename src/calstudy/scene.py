@@ -366,8 +366,10 @@ def nip_view(
     valid = contact[:, None] & np.isfinite(frac)
     sticking = np.where(valid[..., None], np.stack([x_st, y_st], axis=-1), np.nan)
 
+    # Bounds: the steady roller surfaces at the upstream edge, widened to hold the paper at every time.
     y_top = float(layout.steady_centres()[0, 1] - layout.radii[0] + cap_depth(layout.radii[0], left))
     y_bottom = -y_top if layout.two_rollers else -0.25 * y_top
+    y_top, y_bottom = max(y_top, float(np.max(paper[..., 1]))), min(y_bottom, float(np.min(paper[..., 1])))
     pad = 0.15 * (y_top - y_bottom)
     return NipView(
         thickness_scale=scale,

@@ -2,52 +2,69 @@
 
 Opening a recording
 -------------------
-Each simulation run writes one file ``….rrd``. Open it offline with the
-Rerun viewer installed with calstudy (``rerun-sdk``, pinned; the file is read
-by this viewer version and the next one)::
+Each simulation run has one file ``….rrd``. Open it offline with the Rerun
+viewer that comes with calstudy (``rerun-sdk``, pinned: a file is read by the
+viewer version that wrote it and the next one; the version is stated in the
+file)::
 
     rerun results/…/run.rrd
     rerun --web-viewer --bind 127.0.0.1 results/…/run.rrd   # no display: open the printed URL
 
-The layout (blueprint) is stored in the file: 2D views on the left, time
-series on the right, timeline ``sim_time`` (simulation time; playback is
-slowed down 20× so 17–30 Hz vibrations can be followed by eye).
+(The viewer asks to collect anonymous usage data; ``rerun analytics disable``
+switches that off, and it is skipped when ``CI`` is set.)
 
-* **rollers** — both rollers as circles, true radii, with their centres
-  moved by the displacements *multiplied by the exaggeration factor E*
-  stated in the view's title and in the *about* panel: a drawn centre
-  displacement of 1 mm is a true displacement of 1/E mm. By default E draws
-  the largest centre displacement of the run as 5 % of the smaller radius.
-  Grey: the steady state; thin lines: the path of each centre over the run;
-  the line of centres; the paper's mid-plane.
+The layout is stored in the file: 2D views on the left, time series on the
+right, timeline ``sim_time`` (simulation time, s; playback slowed down 20×
+so the 17–30 Hz vibrations can be followed by eye).
+
+* **rollers** — both rollers as circles at true size, their centres moved
+  by the displacements *multiplied by the exaggeration factor E* stated in
+  the view's title and in the *about* panel: a drawn centre displacement of
+  E µm is a true displacement of 1 µm. By default E draws the largest centre
+  displacement of the run as 5 % of the smaller radius (rounded down to two
+  digits). Grey: the steady state; thin lines: the path of each centre over
+  the whole run (the mode shape's orbit); red: the line of centres; the
+  paper is drawn as its mid-plane.
 * **nip** — the nip at true geometry (true displacements, no exaggeration of
-  the motion) with heights stretched by the thickness scale stated in the
-  title: the paper enters from the left with thickness h1, is compressed
-  between the roller surfaces over the nip length, leaves with h_min; the
-  nip entry and the narrowest point are marked, dots are the sticking
-  points (point of vanishing relative velocity) of each roller. Lift-off
-  and the travel of the sticking points show here; micrometre motions only
-  in the time series.
+  the motion) with heights stretched by the thickness scale in its title:
+  the paper enters from the left with thickness h1, is compressed between
+  the roller surfaces over the nip length s_hat (~7 mm), leaves with h_min;
+  red marks: nip entry and narrowest point; dots: each roller's sticking
+  point (vanishing relative velocity). Lift-off and the travel of the
+  sticking points show here; micrometre motions show in the rollers view
+  and the time series. (One view cannot do both: the rollers are ~0.4 m,
+  the nip ~7 mm × tens of µm.)
 * **time series** — displacements q and velocities q̇ per degree of freedom
   (m, m/s; x along the paper's travel, each roller's y away from the paper,
-  from the prestressed steady state), the generalised nip forces Q(q, q̇)
-  (N, total including the steady part, one plot per degree of freedom so
-  the small dynamic part is visible), the regime (sticking-point position
-  s_stick/s_hat per roller: 0 driven by the paper over the whole nip,
-  1 driving it over the whole nip; contact flag 1 pressed / 0 lifted off),
-  and the nip geometry h_min, s_hat.
+  from the prestressed steady state); the generalised nip forces Q(q, q̇)
+  (N, total including the steady part; one plot per degree of freedom, so
+  the small dynamic part is visible); the regime: sticking-point position
+  s_stick/s_hat per roller (0: driven by the paper over the whole nip,
+  1: drives it over the whole nip, between: sticking point inside the nip;
+  absent for the sticking models) and contact (1 pressed, 0 lifted off);
+  the nip geometry h_min and s_hat.
 
-What is stored and how exactly
-------------------------------
-Time series are logged with ``send_columns`` in the dataset's SI units as
-float64, bit-identical to the dataset's values (NaN included). Times are
-int64 nanoseconds (Rerun's duration timeline), ``round(t · 1e9)``: exact to
-0.5 ns. 2D geometry is float32 (Rerun's positions). The exaggeration factor,
-thickness scale, rerun-sdk and calstudy versions and the run's attributes are
-in the static text ``info`` and the recording property ``calstudy``.
+What is stored, and how exactly
+-------------------------------
+Entities: ``q``, ``qdot`` (one series per degree of freedom),
+``nip_force/<dof>``, ``regime/s_stick_fraction`` (one series per roller),
+``regime/in_contact``, ``nip_geometry/h_min``, ``nip_geometry/s_hat``;
+2D: ``rollers/**``, ``nip/**``; text: ``info``; recording property
+``calstudy`` (model, case, mode, amplitude, exaggeration, thickness scale,
+rerun-sdk and calstudy versions, parameters JSON). Time series are float64
+in the dataset's SI units, bit-identical to the dataset's values (NaN
+included); times are int64 nanoseconds, ``round(t · 1e9)`` (exact to 0.5 ns);
+2D geometry is float32 (Rerun's positions). The recording id is a UUID
+derived from model, case and mode (and a non-reference ``variant``).
 
-A failed write leaves no file: the recording goes to a temporary file in the
-target directory and is renamed into place after ``flush``/``disconnect``.
+Size and speed (two-roller run, 10 s at 2 kHz output, 20 001 samples):
+13 MB, written in ~0.35 s; ``scene_every=4`` (2D views at 500 Hz, time
+series still at 2 kHz): 7 MB.
+
+A failed write leaves no file (and keeps an older one): the recording goes
+to a temporary file in the target directory and is renamed into place after
+``flush()`` and ``disconnect()`` (without the disconnect a forked worker
+can leave a file without footer).
 
 Examples
 --------
@@ -156,13 +173,27 @@ def check_trajectory(trajectory: xr.Dataset) -> None:
         raise TrajectoryFormatError(f"trajectory attribute 'parameters' is not a JSON object: {exc}") from None
 
 
+def _run_name(trajectory: xr.Dataset) -> str:
+    a = trajectory.attrs
+    name = f"{a['model']}/{a['case']}/{int(a['mode'])}"
+    variant = str(a.get("variant", "reference"))
+    return name if variant == "reference" else f"{name}/{variant}"
+
+
 def recording_id(trajectory: xr.Dataset) -> str:
     """Deterministic recording id from the trajectory's ``model``, ``case`` and ``mode``.
 
-    The same run always gets the same id, so the viewer shows a re-run as the same recording.
+    The same run always gets the same id, so the viewer shows a re-run as the
+    same recording. A ``variant`` attribute other than ``"reference"`` (e.g.
+    the half-step run of a convergence check, :mod:`calstudy.simulation`) is
+    part of the key, so that two different runs never share an id.
+
+    >>> import xarray as xr
+    >>> ds = xr.Dataset(attrs={"model": "two-roller", "case": "nominal", "mode": 2})
+    >>> recording_id(ds) == recording_id(ds.assign_attrs(variant="reference")) != recording_id(ds.assign_attrs(mode=1))
+    True
     """
-    key = f"{trajectory.attrs['model']}/{trajectory.attrs['case']}/{int(trajectory.attrs['mode'])}"
-    return str(uuid.uuid5(_UUID_NAMESPACE, key))
+    return str(uuid.uuid5(_UUID_NAMESPACE, _run_name(trajectory)))
 
 
 def _screen(points: np.ndarray, y_scale: float = 1.0) -> np.ndarray:
@@ -440,8 +471,7 @@ def write_recording(
     rec = rr.RecordingStream(application_id, recording_id=recording_id(trajectory), send_properties=False)
     try:
         rec.save(tmp, default_blueprint=blueprint)
-        a = trajectory.attrs
-        rec.send_recording_name(f"{a['model']} {a['case']} mode {a['mode']}")
+        rec.send_recording_name(_run_name(trajectory))
         _log(rec, trajectory, sc)
         rec.flush()
         rec.disconnect()

@@ -298,3 +298,22 @@ def test_a_forked_worker_leaves_a_complete_file(tmp_path):
     )
     assert out.returncode == 0, out.stderr
     assert RrdReader(path).store().summary()  # has a manifest (footer)
+
+
+def test_rewriting_the_same_trajectory_gives_the_same_recording(tmp_path):
+    # No wall-clock content: two writes compare equal (log_time aside); a changed value does not.
+    # (`rrd compare` tolerates float differences of ~1e-12 relative; bit-exactness is checked above.)
+    ds = synthetic_trajectory(duration=0.02)
+    a, b, c = tmp_path / "a.rrd", tmp_path / "b.rrd", tmp_path / "c.rrd"
+    write_recording(ds, a)
+    write_recording(ds, b)
+    changed = ds.copy(deep=True)
+    changed["qdot"][3, 1] = changed["qdot"][3, 1] * (1 + 1e-6)
+    write_recording(changed, c)
+
+    def compare(x, y):
+        cmd = [str(RERUN), "rrd", "compare", "--unordered", str(x), str(y)]
+        return subprocess.run(cmd, capture_output=True, text=True, env={**os.environ, "CI": "1"}, timeout=120).returncode
+
+    assert compare(a, b) == 0
+    assert compare(a, c) == 1

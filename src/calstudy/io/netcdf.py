@@ -85,6 +85,9 @@ def write_dataset(ds: xr.Dataset, path: str | os.PathLike[str], *, config_hash: 
     os.close(fd)
     try:
         out.to_netcdf(tmp, format="NETCDF4", engine="netcdf4")
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)  # mkstemp creates 0600; results are meant to be shared
         os.replace(tmp, target)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)

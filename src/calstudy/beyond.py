@@ -151,7 +151,9 @@ def classify_motion(
         Whether a sticking point entered a nip, whether the rollers lifted off.
 
     A size change beyond ±10 % of the linear one counts as a drop or a
-    growth; the late rate agrees with another if they differ by at most
+    growth; a run without events and without such a change is "linear" (if
+    the run is too short to resolve its late rate, the modal fit's growth
+    rate is the evidence); the late rate agrees with another if they differ by at most
     ``3 se + 5 %`` of the linear rate (or 1e-3 1/s). Over a run much shorter
     than ``1/|σ|`` a slow decay cannot be told from a constant size; the words
     say only what is resolved.
@@ -167,7 +169,7 @@ def classify_motion(
     events = [w for w, flag in (("a sticking point entered a nip", stick), ("the rollers lifted off", lift)) if flag]
     verb = "decays" if linear_rate < 0 else "grows"
     relative = size_ratio / linear_ratio
-    if not events and abs(relative - 1.0) <= 0.1 and math.isfinite(late[0]) and same(linear_rate):
+    if not events and abs(relative - 1.0) <= 0.1 and (not math.isfinite(late[0]) or same(linear_rate)):
         return f"linear: {verb} at the linear rate"
     if relative < 0.9:
         first = f"drops to {100 * size_ratio:.0f} % of its initial size"

@@ -1,0 +1,180 @@
+"""Time integration: the DOP853 tableau, convergence order, batching, the linear limit, the dataset format."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+import scipy.linalg
+
+from calstudy.eigen import eigenanalysis
+from calstudy.io.netcdf import check_cf
+from calstudy.linearization import linearize
+from calstudy.models import get_model
+from calstudy.simulation import (
+    COORDINATES,
+    EquationsOfMotion,
+    Run,
+    integrate_fixed_step,
+    modal_initial_state,
+    modal_run,
+    modal_time_step,
+    simulate,
+    stability_function,
+)
+
+
+@pytest.fixture(scope="module")
+def two_roller():
+    model = get_model("two-roller")
+    p = model.parameters()
+    return model, p, eigenanalysis(linearize(model, p))
+
+
+def test_stability_function_is_eighth_order() -> None:
+    """R(z) - e^z = O(z^9): halving z divides the error by 2^9 (independent of the table in the docstring)."""
+    z = np.array([0.4j, 0.2j, -0.4, -0.2])
+    err = np.abs(stability_function(z) - np.exp(z))
+    assert 2**8.5 < err[0] / err[1] < 2**9.5
+    assert 2**8.5 < err[2] / err[3] < 2**9.5
+
+
+def test_amplitude_error_per_step_as_documented() -> None:
+    """The docstring's numbers: 1 - |R(iθ)| at θ = 2π/20 and 0.5, and stability up to θ = 3 (RK4: > 2.83 unstable)."""
+    assert 1 - abs(stability_function(2j * math.pi / 20)) == pytest.approx(1.9e-13, rel=0.1)
+    assert 1 - abs(stability_function(0.5j)) == pytest.approx(2.2e-11, rel=0.05)
+    theta = np.linspace(0.01, 5.5, 200)
+    assert np.all(np.abs(stability_function(1j * theta)) <= 1.0 + 1e-15)
+    rk4 = 1 + 3j + (3j) ** 2 / 2 + (3j) ** 3 / 6 + (3j) ** 4 / 24
+    assert abs(rk4) > 1.0
+
+
+def test_fixed_step_integration_converges_at_eighth_order() -> None:
+    """A damped oscillator against expm: the global error falls by ~2^8 when h is halved."""
+    a = np.array([[0.0, 1.0], [-((2 * math.pi * 30) ** 2), -0.5]])
+    z0 = np.array([[1.0, 0.0]])
+    t_end = 0.2
+    exact = scipy.linalg.expm(a * t_end) @ z0[0]
+    errors = []
+    for n in (60, 120):
+        z = integrate_fixed_step(lambda z: z @ a.T, z0, t_end / n, n)
+        errors.append(np.max(np.abs(z[-1, 0] - exact)))
+    assert errors[1] < 1e-7
+    assert errors[0] / errors[1] > 2**7.5
+
+
+def test_members_march_at_their_own_steps() -> None:
+    """Autonomous batch: member b reaches n_steps * h_b; thinning keeps every store_every-th state."""
+    lam = np.array([-1.0, -1.0])
+    h = np.array([0.01, 0.02])
+    z = integrate_fixed_step(lambda z: z * lam[:, None], np.ones((2, 1)), h, 50, store_every=10)
+    assert z.shape == (6, 2, 1)
+    np.testing.assert_allclose(z[-1, :, 0], np.exp(-50 * h), rtol=1e-13)
+    np.testing.assert_allclose(z[1, :, 0], np.exp(-10 * h), rtol=1e-13)
+
+
+def test_bad_steps_are_refused() -> None:
+    with pytest.raises(ValueError, match="time step"):
+        integrate_fixed_step(lambda z: z, np.ones((1, 2)), -1e-3, 3)
+    with pytest.raises(ValueError, match="n_steps"):
+        integrate_fixed_step(lambda z: z, np.ones((1, 2)), 1e-3, -1)
+
+
+@pytest.mark.parametrize("name", ["two-roller", "single-slip", "two-roller-stick"])
+def test_equations_of_motion_match_generalized_forces(name: str) -> None:
+    """The batched right-hand side equals M^-1 generalized_forces, also with one parameter point per member."""
+    model = get_model(name)
+    n = len(model.dofs)
+    rng = np.random.default_rng(4)
+    pts = [model.parameters().as_floats(), model.parameters(kby=1.1 * model.parameters().kby).as_floats()]
+    pb = model.parameters({k: np.array([pt[k] for pt in pts]) for k in pts[0]})
+    f = EquationsOfMotion(model, pb)
+    z = rng.normal(scale=1e-7, size=(2, 2 * n))
+    zdot = f(z)
+    for i, pt in enumerate(pts):
+        p = model.parameters(pt)
+        acc = model.generalized_forces(p, z[i, :n], z[i, n:]) / np.diagonal(model.mass_matrix(p))
+        np.testing.assert_allclose(zdot[i, n:], acc, rtol=1e-12, atol=1e-12 * np.max(np.abs(acc)))
+        np.testing.assert_array_equal(zdot[i, :n], z[i, n:])
+    assert f.evaluations == 1 and f.states == 2
+
+
+def test_modal_initial_state_excites_one_pair_only(two_roller) -> None:
+    """Re x_j has modal coordinates 1/2 (x_j) and its conjugate only; max |q| = amplitude."""
+    model, _, eig = two_roller
+    n = len(model.dofs)
+    _, b = eig.system.first_order()
+    for j in range(n):
+        z0 = modal_initial_state(eig, j, 1e-8)
+        assert np.max(np.abs(z0[:n])) == pytest.approx(1e-8, rel=1e-14)
+        eta = np.conj(eig.left).T @ (b @ z0)
+        others = np.delete(np.abs(eta), [j, j + n])
+        assert np.all(others < 1e-10 * np.abs(eta[j]))
+        assert abs(eta[j]) == pytest.approx(abs(eta[j + n]), rel=1e-9)
+    with pytest.raises(ValueError, match="mode = 9"):
+        modal_initial_state(eig, 9, 1e-8)
+    with pytest.raises(ValueError, match="amplitude = -1"):
+        modal_initial_state(eig, 0, -1.0)
+
+
+def test_time_step_tied_to_mode_and_capped_by_highest_frequency(two_roller) -> None:
+    _, _, eig = two_roller
+    omega = np.abs(eig.eigenvalues[:4].imag)
+    assert modal_time_step(eig, 3) == pytest.approx(2 * math.pi / (20 * omega[3]))
+    assert modal_time_step(eig, 0) == pytest.approx(3.0 / omega[3])  # 20 steps per 17 Hz period would be unstable
+
+
+def test_small_amplitude_motion_is_the_linear_solution(two_roller) -> None:
+    """Nonlinear trajectory → exp(A t) z0 of the linearised system, with an error ∝ amplitude² (quadratic terms)."""
+    model, p, eig = two_roller
+    a, b = eig.system.first_order()
+    gen = scipy.linalg.solve(b, a)
+    gap = p.h1 - p.h0
+    runs = [modal_run(model, p, eig, 3, eps * gap, case="t") for eps in (1e-3, 5e-4)]
+    out = simulate(model, runs, 120)
+    n = len(model.dofs)
+    rel = []
+    for run, ds in zip(runs, out, strict=True):
+        t = ds["time"].values[::7]
+        lin = np.stack([scipy.linalg.expm(gen * ti) @ run.z0 for ti in t])[:, :n]
+        q = ds["q"].values[::7]
+        rel.append(np.max(np.abs(q - lin)) / np.max(np.abs(lin)))
+    assert rel[0] < 2e-3
+    assert rel[0] / rel[1] == pytest.approx(2.0, rel=0.1)  # the deviation is nonlinear, not numerical
+
+
+def test_trajectory_dataset_format(two_roller) -> None:
+    model, p, eig = two_roller
+    run = modal_run(model, p, eig, 1, 1e-8, case="nominal")
+    (ds,) = simulate(model, [run], 30, store_every=3)
+    check_cf(ds)
+    assert ds["q"].dims == ("time", "dof") and list(ds["dof"].values) == list(model.dofs)
+    assert list(ds["roller"].values) == ["upper", "lower"]
+    assert ds.sizes["time"] == 11
+    np.testing.assert_allclose(np.diff(ds["time"].values), 3 * run.time_step)
+    for key in ("model", "case", "mode", "amplitude", "parameters", "integrator", "time_step", "coordinates"):
+        assert key in ds.attrs
+    assert ds.attrs["coordinates"] == COORDINATES
+    assert json.loads(ds.attrs["parameters"])["kby"] == p.kby
+    assert ds["in_contact"].dtype == np.int8 and np.all(ds["in_contact"].values == 1)
+    # nominal regime: upper roller driven over the whole nip (0), lower drives it (1)
+    np.testing.assert_array_equal(ds["s_stick_fraction"].values, np.array([[0.0, 1.0]] * 11))
+    np.testing.assert_allclose(ds["nip_force"].values, model.nip_forces(p, ds["q"].values, ds["qdot"].values))
+
+
+def test_lift_off_and_stick_models_in_the_dataset() -> None:
+    """Lifted off: in_contact 0 and NaN sticking points; a stick model: NaN sticking points while in contact."""
+    model = get_model("single-slip")
+    p = model.parameters()
+    gap = p.h1 - p.h0
+    z0 = np.array([0.0, 1.5 * gap, 0.0, 0.0])
+    (ds,) = simulate(model, [Run("lifted", p.as_floats(), z0, 1e-4)], 3)
+    assert ds["in_contact"].values[0] == 0 and np.isnan(ds["s_stick_fraction"].values[0, 0])
+    assert np.all(ds["nip_force"].values[0] == 0.0)
+    stick = get_model("single-stick")
+    ps = stick.parameters()
+    (dst,) = simulate(stick, [Run("c", ps.as_floats(), np.zeros(4), 1e-4)], 2)
+    assert np.all(dst["in_contact"].values == 1) and np.all(np.isnan(dst["s_stick_fraction"].values))
+    assert list(dst["roller"].values) == ["roller"]

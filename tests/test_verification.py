@@ -1,0 +1,150 @@
+"""Nonlinear verification of the linear eigenvalues: the table, its criteria, batching, the amplitude criterion."""
+
+from __future__ import annotations
+
+import csv
+
+import numpy as np
+import pytest
+
+from calstudy.io.netcdf import check_cf, read_dataset, write_dataset
+from calstudy.models import get_model
+from calstudy.verification import AMPLITUDE_RATIO, COLUMNS, table_records, verify
+
+CONTRACT = (
+    "model",
+    "case",
+    "mode",
+    "frequency_linear_hz",
+    "frequency_nonlinear_hz",
+    "growth_rate_linear",
+    "growth_rate_nonlinear",
+    "growth_rate_uncertainty",
+)
+
+
+@pytest.fixture(scope="module")
+def nominal():
+    model = get_model("two-roller")
+    return verify(model, {"nominal": model.parameters()}, periods=6)
+
+
+def test_two_roller_nominal_meets_every_target(nominal) -> None:
+    table = nominal.table
+    check_cf(table)
+    assert table.sizes["row"] == 4
+    for key in ("frequency_pass", "growth_rate_pass", "uncertainty_pass", "step_converged", "amplitude_linear"):
+        assert np.all(table[key].values == 1), key
+    assert np.all(table["growth_rate_judged_absolutely"].values == 0)
+    sigma_lin = table["growth_rate_linear"].values
+    np.testing.assert_allclose(table["growth_rate_nonlinear"].values, sigma_lin, rtol=1e-5)  # far inside 0.5 %
+    assert np.all(sigma_lin < 0)  # Table 1 is stable
+    np.testing.assert_allclose(table["frequency_linear_hz"].values, [17.21, 27.42, 30.58, 185.2], rtol=1e-3)
+    assert np.all(table["growth_rate_uncertainty"].values < 5e-4 * np.abs(sigma_lin))
+
+
+def test_trajectories_behind_the_rows(nominal) -> None:
+    assert len(nominal.trajectories) == 12 == len(nominal.fits)
+    variants = sorted({ds.attrs["variant"] for ds in nominal.trajectories})
+    assert variants == ["half-amplitude", "half-step", "reference"]
+    ids = [ds.attrs["run_id"] for ds in nominal.trajectories]
+    assert len(set(ids)) == 12
+    for ds in nominal.trajectories:
+        check_cf(ds)
+    ref = [ds for ds in nominal.trajectories if ds.attrs["variant"] == "reference"]
+    gap = 130e-6
+    for ds in ref:
+        assert ds.attrs["amplitude"] == pytest.approx(AMPLITUDE_RATIO * gap)
+        assert np.max(np.abs(ds["q"].values[0])) == pytest.approx(AMPLITUDE_RATIO * gap)
+    half = [ds for ds in nominal.trajectories if ds.attrs["variant"] == "half-step"]
+    for ds_h, ds_r in zip(half, ref, strict=True):
+        assert ds_h.attrs["time_step"] == pytest.approx(0.5 * ds_r.attrs["time_step"])
+        assert ds_h["time"].values[-1] == pytest.approx(0.5 * ds_r["time"].values[-1])
+
+
+def test_table_round_trips_through_csv_and_netcdf(nominal, tmp_path) -> None:
+    records = table_records(nominal.table)
+    assert list(records[0]) == list(COLUMNS)
+    assert set(CONTRACT) <= set(COLUMNS)
+    path = tmp_path / "verification.csv"
+    with path.open("w", newline="") as fh:
+        writer = csv.DictWriter(fh, fieldnames=list(COLUMNS))
+        writer.writeheader()
+        writer.writerows(records)
+    with path.open() as fh:
+        back = list(csv.DictReader(fh))
+    assert [row["model"] for row in back] == ["two-roller"] * 4
+    assert float(back[2]["growth_rate_nonlinear"]) == pytest.approx(records[2]["growth_rate_nonlinear"], rel=1e-15)
+    nc = write_dataset(nominal.table, tmp_path / "verification.nc", config_hash="test", history="test")
+    ds = read_dataset(nc)
+    np.testing.assert_array_equal(ds["growth_rate_nonlinear"].values, nominal.table["growth_rate_nonlinear"].values)
+    assert list(ds["case"].values) == ["nominal"] * 4
+
+
+def test_undamped_single_roller_is_judged_absolutely() -> None:
+    """σ_lin = 0 exactly (no damping, Eq. (10)): no relative difference, |σ_nl| <= 3 u, and u is tiny."""
+    model = get_model("single-slip")
+    result = verify(model, {"nominal": model.parameters(), "damped": model.parameters(dx=400.0, dy=400.0)}, periods=6)
+    t = result.table
+    undamped = t["case"].values == "nominal"
+    assert np.all(t["growth_rate_linear"].values[undamped] == 0.0)
+    assert np.all(t["growth_rate_judged_absolutely"].values == undamped.astype(int))
+    assert np.all(np.isnan(t["growth_rate_relative_difference"].values[undamped]))
+    assert np.all(t["growth_rate_pass"].values == 1) and np.all(t["frequency_pass"].values == 1)
+    assert np.all(np.abs(t["growth_rate_nonlinear"].values[undamped]) < 1e-7)
+    assert "3 x uncertainty" in t.attrs["absolute_judgement"]
+    # damped: bearing damping d/(2m) = 400/(2·6447) per direction
+    np.testing.assert_allclose(t["growth_rate_nonlinear"].values[~undamped], -400 / (2 * 6447.0), rtol=1e-6)
+
+
+def test_batched_cases_equal_separate_runs() -> None:
+    model = get_model("two-roller")
+    cases = {"nominal": model.parameters(), "stiff": model.parameters(kby=1.5 * 8.5e11)}
+    together = verify(model, cases, modes=[3], periods=4).table
+    for i, (name, p) in enumerate(cases.items()):
+        alone = verify(model, {name: p}, modes=[3], periods=4).table
+        for key in ("growth_rate_nonlinear", "frequency_nonlinear_hz", "growth_rate_linear"):
+            assert together[key].values[i] == pytest.approx(alone[key].values[0], rel=1e-9)
+    assert together["growth_rate_linear"].values[1] != pytest.approx(together["growth_rate_linear"].values[0], rel=1e-3)
+
+
+def test_amplitude_criterion() -> None:
+    """At 1e-4 (h1 - h0) the response is linear; at 3e-2 and 1e-1 the nonlinear frequency shift grows like A².
+
+    The stated criterion: halving the amplitude changes σ by less than 3 combined
+    uncertainties. Far above it the verification fails (frequency shift > 0.01 %).
+    """
+    model = get_model("two-roller")
+    p = model.parameters()
+    shifts = {}
+    for ratio in (AMPLITUDE_RATIO, 3e-2, 1e-1):
+        row = table_records(verify(model, {"n": p}, modes=[3], periods=6, amplitude_ratio=ratio).table)[0]
+        shifts[ratio] = row["frequency_relative_difference"]
+        if ratio == AMPLITUDE_RATIO:
+            assert row["amplitude_linear"] == 1 and row["growth_rate_pass"] == 1 and row["frequency_pass"] == 1
+            assert abs(row["growth_rate_amplitude_change"]) < 1e-6 * abs(row["growth_rate_linear"])
+        if ratio == 1e-1:
+            assert row["frequency_pass"] == 0 and row["uncertainty_pass"] == 0
+    assert shifts[1e-1] / shifts[3e-2] == pytest.approx((1e-1 / 3e-2) ** 2, rel=0.1)
+    assert abs(shifts[AMPLITUDE_RATIO]) < 1e-8
+
+
+def test_non_oscillatory_mode_is_skipped() -> None:
+    """A sticking point inside the upper nip: f_d overdamps the x1 mode (real eigenvalues), which has no frequency."""
+    model = get_model("two-roller")
+    result = verify(model, {"sticking": model.parameters(slip1=1e-4)}, modes=[0, 3], periods=4)
+    assert result.table.attrs["skipped_modes"] == "sticking:0"
+    assert list(result.table["mode"].values) == [3]
+    assert result.table["growth_rate_pass"].values[0] == 1
+
+
+def test_bad_input() -> None:
+    model = get_model("single-stick")
+    with pytest.raises(ValueError, match="mode = 5"):
+        verify(model, {"n": model.parameters()}, modes=[5])
+    with pytest.raises(ValueError, match="cases"):
+        verify(model, {})
+    with pytest.raises(ValueError, match="periods = 2"):
+        verify(model, {"n": model.parameters()}, periods=2)
+    with pytest.raises(ValueError, match="single parameter point"):
+        verify(model, {"n": model.parameters(kby=np.array([1e12, 2e12]))})

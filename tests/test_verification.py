@@ -109,7 +109,7 @@ def test_batched_cases_equal_separate_runs() -> None:
 
 
 def test_amplitude_criterion() -> None:
-    """At 1e-4 (h1 - h0) the response is linear; at 3e-2 and 1e-1 the nonlinear frequency shift grows like A².
+    """At 1e-3 (h1 - h0) the response is linear; the nonlinear frequency shift grows like A² from there to 1e-1.
 
     The stated criterion: halving the amplitude changes σ by less than 3 combined
     uncertainties. Far above it the verification fails (frequency shift > 0.01 %).
@@ -126,7 +126,8 @@ def test_amplitude_criterion() -> None:
         if ratio == 1e-1:
             assert row["frequency_pass"] == 0 and row["uncertainty_pass"] == 0
     assert shifts[1e-1] / shifts[3e-2] == pytest.approx((1e-1 / 3e-2) ** 2, rel=0.1)
-    assert abs(shifts[AMPLITUDE_RATIO]) < 1e-8
+    assert shifts[AMPLITUDE_RATIO] / shifts[3e-2] == pytest.approx((AMPLITUDE_RATIO / 3e-2) ** 2, rel=0.2)
+    assert abs(shifts[AMPLITUDE_RATIO]) < 1e-6
 
 
 def test_non_oscillatory_mode_is_skipped() -> None:

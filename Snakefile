@@ -23,8 +23,17 @@ report: "workflow/report/workflow.rst"
 
 
 include: "workflow/rules/common.smk"
+
+
+# The target. It lives here, not in an included file: the default target must be the first rule
+# of the main Snakefile (`default_target:` inside an included file is lost, e.g. for --report).
+rule reports:
+    input:
+        "reports/index.html",
+
+
+include: "workflow/rules/report.smk"
 include: "workflow/rules/grid.smk"
 include: "workflow/rules/linear.smk"
 include: "workflow/rules/nominal.smk"
 include: "workflow/rules/figures.smk"
-include: "workflow/rules/report.smk"

@@ -18,21 +18,21 @@ sweeps:
     description: All four bearing dampings scaled together (the paper's Figures 6 and 7).
     axes:
       - {name: d_scale, keys: [d1x, d1y, d2x, d2y], relative: true, long_name: "bearing damping d/d0", units: "1",
-         spacing: linear, start: 0.0, stop: 4.0, num: 161}
+         spacing: linear, start: 0.0, stop: 4.0, num: 401}
   # Figure 8: the paper's bedding stiffness k_by around k_by0 = 8.5e11.
   bedding:
     model: two-roller
     description: Paper bedding stiffness k_by around k_by0 (the paper's Figure 8).
     axes:
       - {name: kby_scale, keys: [kby], relative: true, long_name: "paper bedding stiffness k_by/k_by0", units: "1",
-         spacing: linear, start: 0.25, stop: 4.0, num: 151}
+         spacing: linear, start: 0.25, stop: 4.0, num: 376}
   # The damping sweep over nine decades: where (if anywhere) does the nip make the system unstable?
   damping_log:
     model: two-roller
     description: Bearing damping d/d0 over nine decades, down to nearly undamped bearings.
     axes:
       - {name: d_scale, keys: [d1x, d1y, d2x, d2y], relative: true, long_name: "bearing damping d/d0", units: "1",
-         spacing: log, start: 1.0e-8, stop: 10.0, num: 181}
+         spacing: log, start: 1.0e-8, stop: 10.0, num: 271}
   # Lower roller's suspension frequency omega2 (k2x = k2y = m2 omega2^2 follow): passes omega2 = omega1
   # at 0.565, where the paper expects close eigenfrequencies to destabilise.
   frequency_ratio:
@@ -40,47 +40,47 @@ sweeps:
     description: Lower roller's suspension frequency ω2 (stiffnesses k2 = m2 ω2² follow); ω2 = ω1 at 0.565.
     axes:
       - {name: omega2_scale, keys: [omega2], relative: true, long_name: "lower roller frequency ω2/ω2,0", units: "1",
-         spacing: linear, start: 0.4, stop: 1.6, num: 241}
+         spacing: linear, start: 0.4, stop: 1.6, num: 481}
   # Friction coefficient.
   friction:
     model: two-roller
     description: Coulomb friction coefficient µ between paper and rollers.
     axes:
       - {name: mu_value, keys: [mu], relative: false, long_name: "friction coefficient µ", units: "1",
-         spacing: linear, start: 0.0, stop: 1.0, num: 101}
+         spacing: linear, start: 0.0, stop: 1.0, num: 201}
   # Upper roller's slip ratio through the sticking-point window (0 < slip1 < ~2.2e-4: a sticking
-  # point lies inside the nip and Eq. (8)'s damping term appears). 200 points: no point falls
+  # point lies inside the nip and Eq. (8)'s damping term appears). An even number of points: no point falls
   # exactly on a window edge, where the forces are not differentiable (the model refuses it).
   slip_upper:
     model: two-roller
     description: Upper roller's slip ratio Ω1 r1/v − 1 through the sticking-point window (0 … ~2.2e-4).
     axes:
       - {name: slip1_value, keys: [slip1], relative: false, long_name: "upper roller slip ratio Ω1 r1/v - 1", units: "1",
-         spacing: linear, start: -5.0e-4, stop: 5.0e-4, num: 200}
+         spacing: linear, start: -5.0e-4, stop: 5.0e-4, num: 400}
   # The two-roller sticking model (the paper's "not performed here"): shear bedding k_bx.
   stick_shear:
     model: two-roller-stick
     description: Two-roller sticking model (Sec. 4's extension, not performed in the paper), shear bedding k_bx.
     axes:
       - {name: kbx_scale, keys: [kbx], relative: true, long_name: "shear bedding k_bx/k_bx0", units: "1",
-         spacing: log, start: 0.01, stop: 100.0, num: 81}
+         spacing: log, start: 0.01, stop: 100.0, num: 161}
   # Stability maps (two axes at once; max growth rate with the traced boundary).
   damping_bedding:
     model: two-roller
     description: Bearing damping against paper bedding stiffness.
     axes:
       - {name: d_scale, keys: [d1x, d1y, d2x, d2y], relative: true, long_name: "bearing damping d/d0", units: "1",
-         spacing: log, start: 1.0e-8, stop: 10.0, num: 46}
+         spacing: log, start: 1.0e-8, stop: 10.0, num: 91}
       - {name: kby_scale, keys: [kby], relative: true, long_name: "k_by/k_by0", units: "1",
-         spacing: log, start: 0.1, stop: 10.0, num: 41}
+         spacing: log, start: 0.1, stop: 10.0, num: 81}
   frequency_ratio_damping:
     model: two-roller
     description: Lower roller's suspension frequency against bearing damping.
     axes:
       - {name: omega2_scale, keys: [omega2], relative: true, long_name: "lower roller frequency ω2/ω2,0", units: "1",
-         spacing: linear, start: 0.4, stop: 1.6, num: 61}
+         spacing: linear, start: 0.4, stop: 1.6, num: 121}
       - {name: d_scale, keys: [d1x, d1y, d2x, d2y], relative: true, long_name: "bearing damping d/d0", units: "1",
-         spacing: log, start: 1.0e-8, stop: 10.0, num: 46}
+         spacing: log, start: 1.0e-8, stop: 10.0, num: 91}
 
 figures:
   figure6: damping

@@ -25,6 +25,6 @@ set-resources:
   linear:
     mem_mb: 16000
     runtime: 120
-  reports:
+  report_html:
     mem_mb: 4000
     runtime: 20

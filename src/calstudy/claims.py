@@ -402,11 +402,13 @@ def unstable_mode_near_30hz(
     sweep_numbers = {}
     for name, ds in (sweeps or {}).items():
         sig = np.asarray(ds["growth_rate"].values, float)
-        n_unstable = int(np.sum(np.any(sig > _tolerance(ds), axis=-1)))
-        sweep_numbers[name] = {"unstable_points": n_unstable, "sigma_max": float(np.nanmax(sig))}
+        tl = _tolerance(ds)
+        n_unstable = int(np.sum(np.any(sig > tl, axis=-1)))
+        k = np.unravel_index(int(np.nanargmax(sig)), sig.shape)
+        sweep_numbers[name] = {"unstable_points": n_unstable, "sigma_max": float(sig[k])}
         parts.append(
             f"Sweep '{name}': {n_unstable} of {int(np.prod(sig.shape[:-1]))} points unstable (largest σ "
-            f"{_fmt(float(np.nanmax(sig)))} 1/s)."
+            f"{_sigma(float(sig[k]), float(tl[k]))})."
         )
     return Claim(
         number=4,

@@ -47,6 +47,7 @@ __all__ = [
     "claims_section",
     "errata_section",
     "figures_section",
+    "findings_html",
     "markdown_section",
     "markdown_to_html",
     "nominal_section",
@@ -179,7 +180,51 @@ def summary_section(claims: Sequence[Claim], *, text: str = "") -> Section:
         f"{counts[PARTLY]} partly, {counts[NOT_REPRODUCED]} not reproduced (details and evidence in "
         '<a href="#claims">the claims table</a>).</p>'
     )
-    return Section("summary", "Summary: what is reproduced", f"{head}<ul>{items}</ul>{text}")
+    return Section("summary", "Summary: what is reproduced", f"{head}<ul>{items}</ul>{findings_html(claims)}{text}")
+
+
+def findings_html(claims: Sequence[Claim]) -> str:
+    """A paragraph on what the numbers mean, written from the claims' evidence numbers.
+
+    The explanation of the mechanism (one-sided nip coupling) is given only when the data
+    show its signature: nothing unstable at the nominal point and the undamped system
+    marginally stable.
+    """
+    by = {c.number: c for c in claims}
+    out = []
+    c4, c1, c3 = by.get(4), by.get(1), by.get(3)
+    if c4 is not None and not c4.numbers.get("unstable_modes"):
+        j = int(c4.numbers["least_stable_mode"])
+        sigma, freq = c4.numbers["growth_rate"][j], c4.numbers["frequency_hz"][j]
+        text = (
+            f"At the nominal point the faithful model is <strong>stable</strong>: no growth rate is positive; the least "
+            f"stable mode is the one at {freq:.2f} Hz (σ = {sigma:.4g} 1/s)."
+        )
+        rates = c4.numbers.get("bearing_decay_rates") or {}
+        if rates:
+            text += (
+                " The growth rates are close to the decay rates the bearings alone give, −d/(2m) = "
+                + ", ".join(f"{v:.4g} 1/s ({_e(k)})" for k, v in rates.items())
+                + "."
+            )
+        if c1 is not None and c1.numbers.get("unstable_points") == 0 and c1.numbers.get("marginal_points", 0) > 0:
+            text += (
+                " Over the damping sweep every growth rate is proportional to the bearing damping, and with undamped "
+                "bearings it is zero within round-off (marginally stable), not positive: the nonconservative nip forces "
+                "barely move the eigenvalues. Their coupling is one-sided — the x forces depend on the nip compression "
+                "y1 + y2, the y forces on x only through the small tilt of the line of centres."
+            )
+        text += (
+            " The self-excitation near 30 Hz that the paper reads off Figures 6–8 is therefore not reproduced; the "
+            "model was not adjusted to produce it."
+        )
+        out.append(f"<p>{text}</p>")
+    if c3 is not None and "mode_change" in c3.numbers:
+        out.append(
+            f"<p>The bedding stiffness changes the largest growth rate by {100 * c3.numbers['relative_change']:.3g} % over "
+            "the Figure 8 sweep; its effect on individual modes is listed under claim 3.</p>"
+        )
+    return "".join(out)
 
 
 def nominal_section(nominals: Mapping[str, xr.Dataset], *, commands: Mapping[str, str] | None = None) -> Section:

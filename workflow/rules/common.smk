@@ -45,17 +45,21 @@ def _check_config(config) -> dict:
     try:
         validate(config, schema="../schemas/config.schema.yaml")
     except WorkflowError as exc:
-        errors = [a for a in exc.args if isinstance(a, jsonschema.ValidationError)]
-        text = _schema_error(errors[0]) if errors else str(exc)
+        cause = exc.__cause__ or exc.__context__  # validate() raises inside `except ValidationError`
+        text = _schema_error(cause) if isinstance(cause, jsonschema.ValidationError) else str(exc)
         raise WorkflowError(f"Invalid configuration (workflow/schemas/config.schema.yaml):\n    {text}") from None
     problems = []
+    bad_models = set()
     for name, overrides in config["models"].items():
         try:
             get_model(name).parameters(overrides)
         except ParameterError as exc:
             problems.append(f"config.models.{name}.{exc.key}: {exc}")
+            bad_models.add(name)
     specs = {}
     for name, entry in config["sweeps"].items():
+        if entry["model"] in bad_models and not entry.get("parameters"):
+            continue  # fails for the same reason as models.<model>, reported above
         try:
             specs[name] = sweep_spec_from_config(name, entry, base=config["models"].get(entry["model"], {}))
         except (ParameterError, ValueError) as exc:

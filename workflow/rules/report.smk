@@ -1,10 +1,9 @@
-# Step 5 — the target: reports/index.html, one self-contained page (figures embedded) with the
+# Step 5 — reports/index.html (the Snakefile's target rule `reports` asks for it), one self-contained page (figures embedded) with the
 # nominal eigenvalue tables, Figures 6-8, the claims table, the errata and the provenance.
 # Later stages add inputs (and so report sections) through REPORT_EXTRA_INPUTS (common.smk).
 
 
-rule reports:
-    default_target: True
+rule report_html:
     input:
         unpack(report_inputs),
     output:

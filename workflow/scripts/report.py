@@ -128,7 +128,7 @@ def main(
     commands = [("this report, every figure and dataset (from a clean results/)", snakemake_cmd)]
     commands += [(f"nominal table of {m}", c) for m, c in eig_commands.items()]
     rows = [_dataset_row(p) for p in [*nominal, *grids, *linear]]
-    commands += [(f"{r['path']}", re.sub(r"^\S+ (snakemake rule \S+: )?", "", r["history"])) for r in rows]
+    commands.append(("any one dataset", "the command in the dataset's history attribute (table below)"))
     sections = [
         summary_section(claims),
         nominal_section(nominals, commands=eig_commands),

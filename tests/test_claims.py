@@ -1,0 +1,227 @@
+"""calstudy.claims: each verdict on hand-built datasets where the answer is known by construction."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from calstudy.claims import (
+    NOT_REPRODUCED,
+    PARTLY,
+    REPRODUCED,
+    ClaimSettings,
+    damping_barely_moves_frequencies,
+    damping_stabilises,
+    evaluate_claims,
+    high_pair_stable,
+    stiffness_destabilises,
+    unstable_mode_near_30hz,
+)
+
+FREQS = np.array([17.2, 27.4, 30.6, 185.2])
+LABELS = ["17.2 Hz, x1", "27.4 Hz, y1/y2", "30.6 Hz, x2", "185.2 Hz, nip"]
+
+
+def sweep(axis: str, x: np.ndarray, sigma: np.ndarray, freq: np.ndarray | None = None, *, tol: float | None = None, ref=1.0):
+    """A 1-D linear-stage dataset in the documented layout."""
+    n = sigma.shape[1]
+    freq = np.tile(FREQS[:n], (len(x), 1)) if freq is None else freq
+    data = {
+        "growth_rate": ((axis, "mode"), sigma, {"units": "1/s", "long_name": "growth rate"}),
+        "frequency": ((axis, "mode"), freq, {"units": "Hz", "long_name": "frequency"}),
+        "max_growth_rate": ((axis,), sigma.max(axis=1), {"units": "1/s", "long_name": "max growth rate"}),
+        "mode_label": (("mode",), np.array(LABELS[:n], dtype=object), {"units": "1", "long_name": "label"}),
+    }
+    if tol is not None:
+        data["growth_rate_tolerance"] = ((axis, "mode"), np.full(sigma.shape, tol), {"units": "1/s", "long_name": "tol"})
+    ds = xr.Dataset(data, coords={axis: (axis, x, {"units": "1", "long_name": axis}), "mode": np.arange(n)})
+    ds.attrs["reference_point"] = json.dumps({axis: ref})
+    return ds
+
+
+def nominal(sigma, freq=FREQS, tol=None):
+    sigma = np.asarray(sigma, float)
+    data = {
+        "growth_rate": (("mode",), sigma, {"units": "1/s", "long_name": "growth rate"}),
+        "frequency": (("mode",), np.asarray(freq, float), {"units": "Hz", "long_name": "frequency"}),
+        "mode_label": (("mode",), np.array(LABELS[: len(sigma)], dtype=object), {"units": "1", "long_name": "label"}),
+    }
+    if tol is not None:
+        data["growth_rate_tolerance"] = (("mode",), np.full(sigma.shape, tol), {"units": "1/s", "long_name": "tol"})
+    return xr.Dataset(data, coords={"mode": np.arange(len(sigma))}, attrs={"model": "two-roller"})
+
+
+D = np.linspace(0.0, 4.0, 9)
+RATES = np.array([0.031, 0.018, 0.0124, 0.0256])
+
+
+# -- claim 1 -----------------------------------------------------------------------------------
+
+
+def test_damping_that_lowers_every_sigma_stabilises():
+    claim = damping_stabilises(sweep("d_scale", D, -np.outer(D, RATES)))
+    assert claim.verdict == REPRODUCED
+    assert claim.numbers["slopes"] == pytest.approx(-RATES)
+    assert claim.numbers["monotone"] is True
+
+
+def test_damping_that_raises_sigma_is_not_stabilising():
+    claim = damping_stabilises(sweep("d_scale", D, -0.05 + np.outer(D, RATES) * 0.1))
+    assert claim.verdict == NOT_REPRODUCED
+
+
+def test_damping_with_one_mode_rising_is_partly():
+    sigma = -np.outer(D, RATES)
+    sigma[:, 3] = -0.2 + 0.01 * D  # far below the others, rises with damping
+    claim = damping_stabilises(sweep("d_scale", D, sigma))
+    assert claim.verdict == PARTLY
+    assert "does not fall throughout" in claim.evidence
+
+
+def test_damping_with_a_bump_in_sigma_max_is_partly():
+    sigma = -np.outer(D, RATES)
+    sigma[4, :] += 0.02  # sigma_max rises at one point, falls overall
+    claim = damping_stabilises(sweep("d_scale", D, sigma))
+    assert claim.verdict == PARTLY
+    assert claim.numbers["monotone"] is False
+
+
+def test_roundoff_tolerance_decides_what_counts_as_unstable():
+    sigma = -np.outer(D, RATES)
+    sigma[0, 0] = 1e-15  # undamped: zero to working precision
+    marginal = damping_stabilises(sweep("d_scale", D, sigma, tol=1e-10))
+    assert marginal.numbers["unstable_points"] == 0 and marginal.numbers["marginal_points"] == 1
+    strict = damping_stabilises(sweep("d_scale", D, sigma, tol=0.0))
+    assert strict.numbers["unstable_points"] == 1
+
+
+# -- claim 2 -----------------------------------------------------------------------------------
+
+
+def test_constant_frequencies_are_almost_unchanged():
+    claim = damping_barely_moves_frequencies(sweep("d_scale", D, -np.outer(D, RATES)))
+    assert claim.verdict == REPRODUCED
+    assert claim.numbers["relative_change"] == pytest.approx([0, 0, 0, 0], abs=1e-15)
+
+
+def test_frequency_drift_is_measured_against_the_reference_point():
+    freq = np.tile(FREQS, (len(D), 1))
+    freq[:, 2] = FREQS[2] * (1.0 + 0.05 * (D - 1.0) / 3.0)  # +5 % at d/d0 = 4, exact at d/d0 = 1
+    claim = damping_barely_moves_frequencies(sweep("d_scale", D, -np.outer(D, RATES), freq))
+    assert claim.verdict == PARTLY
+    assert claim.numbers["relative_change"][2] == pytest.approx(0.05)
+    loose = damping_barely_moves_frequencies(
+        sweep("d_scale", D, -np.outer(D, RATES), freq), ClaimSettings(frequency_tolerance=0.1)
+    )
+    assert loose.verdict == REPRODUCED
+
+
+def test_every_frequency_drifting_is_not_reproduced():
+    freq = np.outer(1.0 + 0.1 * D, FREQS)
+    claim = damping_barely_moves_frequencies(sweep("d_scale", D, -np.outer(D, RATES), freq))
+    assert claim.verdict == NOT_REPRODUCED
+
+
+# -- claim 3 -----------------------------------------------------------------------------------
+
+K = np.linspace(0.25, 4.0, 16)
+
+
+def test_stiffness_raising_sigma_max_a_lot_destabilises():
+    sigma = np.tile(-RATES, (len(K), 1))
+    sigma[:, 2] = -0.0124 + 0.005 * (K - 1.0)  # crosses zero at k = 3.48
+    claim = stiffness_destabilises(sweep("kby_scale", K, sigma))
+    assert claim.verdict == REPRODUCED
+    assert claim.numbers["unstable_points"] > 0
+
+
+def test_stiffness_raising_sigma_max_negligibly_is_partly():
+    sigma = np.tile(-RATES, (len(K), 1))
+    sigma[:, 2] = -0.0124 + 1e-6 * K  # 0.03 % of |σ|
+    claim = stiffness_destabilises(sweep("kby_scale", K, sigma))
+    assert claim.verdict == PARTLY
+    assert claim.numbers["relative_change"] == pytest.approx(1e-6 * (K[-1] - K[0]) / (0.0124 - 1e-6 * K[3]), rel=1e-6)
+
+
+def test_stiffness_lowering_sigma_max_is_not_destabilising():
+    sigma = np.tile(-RATES, (len(K), 1))
+    sigma[:, 2] = -0.0124 - 1e-5 * K
+    claim = stiffness_destabilises(sweep("kby_scale", K, sigma))
+    assert claim.verdict == NOT_REPRODUCED
+
+
+def test_stiffness_destabilising_one_mode_significantly_is_partly():
+    sigma = np.tile(-RATES, (len(K), 1))
+    sigma[:, 2] = -0.0124 - 1e-5 * K  # the least stable mode gets more stable
+    sigma[:, 1] = -0.018 + 0.001 * K  # another one loses ~20 % of its damping
+    claim = stiffness_destabilises(sweep("kby_scale", K, sigma))
+    assert claim.verdict == PARTLY
+    assert claim.numbers["mode_change"][1] == pytest.approx(0.001 * (K[-1] - K[0]))
+
+
+# -- claims 4 and 5 --------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("sigma", "verdict"),
+    [
+        ([-0.03, -0.018, +0.002, -0.025], REPRODUCED),  # unstable at 30.6 Hz
+        ([+0.004, -0.018, -0.012, -0.025], PARTLY),  # unstable, but at 17.2 Hz
+        ([-0.031, -0.018, -0.0124, -0.025], PARTLY),  # nothing unstable; least stable at 30.6 Hz
+        ([-0.001, -0.018, -0.0124, -0.025], NOT_REPRODUCED),  # nothing unstable; least stable at 17.2 Hz
+    ],
+)
+def test_unstable_mode_near_30hz(sigma, verdict):
+    claim = unstable_mode_near_30hz(nominal(sigma))
+    assert claim.verdict == verdict
+    assert claim.numbers["least_stable_mode"] == int(np.argmax(sigma))
+
+
+def test_growth_rate_inside_roundoff_is_not_an_unstable_mode():
+    claim = unstable_mode_near_30hz(nominal([-0.03, -0.018, 1e-14, -0.025], tol=1e-9))
+    assert claim.numbers["unstable_modes"] == []
+    assert claim.verdict == PARTLY
+
+
+def test_unstable_points_in_the_sweeps_are_counted():
+    sigma = -np.outer(D, RATES)
+    sigma[:3, 2] = 1e-3  # three unstable points
+    claim = unstable_mode_near_30hz(nominal(-RATES), sweeps={"damping": sweep("d_scale", D, sigma)})
+    assert claim.numbers["sweeps"]["damping"]["unstable_points"] == 3
+
+
+def test_bearing_decay_rates_come_from_the_nominal_parameters():
+    ds = nominal(-RATES).assign_coords(dof=["x1", "y1", "x2", "y2"])
+    ds.attrs["parameters"] = json.dumps({"m1": 1000.0, "m2": 4000.0, "d1x": 20.0, "d1y": 20.0, "d2x": 40.0, "d2y": 40.0})
+    rates = unstable_mode_near_30hz(ds).numbers["bearing_decay_rates"]
+    assert rates == pytest.approx({"x1 bearing": -0.01, "y1 bearing": -0.01, "x2 bearing": -0.005, "y2 bearing": -0.005})
+
+
+@pytest.mark.parametrize(
+    ("sigma", "freq", "verdict"),
+    [
+        ([-0.03, -0.018, -0.012, -0.0256], FREQS, REPRODUCED),
+        ([-0.03, -0.018, -0.012, +0.0256], FREQS, NOT_REPRODUCED),
+        ([-0.03, -0.018, -0.012, -0.0256], [17.2, 27.4, 30.6, 95.0], NOT_REPRODUCED),  # no pair near 200 Hz
+    ],
+)
+def test_high_pair_stable(sigma, freq, verdict):
+    assert high_pair_stable(nominal(sigma, freq)).verdict == verdict
+
+
+def test_settings_from_the_config_section():
+    s = ClaimSettings.from_mapping({"nominal_model": "two-roller", "frequency_tolerance": 0.02, "high_pair_band_hz": [100, 300]})
+    assert s.frequency_tolerance == 0.02 and s.high_pair_band_hz == (100.0, 300.0)
+    assert s.significant_change == ClaimSettings().significant_change
+
+
+def test_evaluate_claims_uses_the_configured_bands():
+    damping = sweep("d_scale", D, -np.outer(D, RATES))
+    bedding = sweep("kby_scale", K, np.tile(-RATES, (len(K), 1)))
+    claims = evaluate_claims(damping, bedding, nominal(-RATES), {"high_pair_band_hz": [190.0, 210.0]})
+    assert [c.number for c in claims] == [1, 2, 3, 4, 5]
+    assert claims[4].verdict == NOT_REPRODUCED  # 185.2 Hz lies outside 190-210 Hz
+    assert all(c.evidence for c in claims)

@@ -1,0 +1,305 @@
+"""The study pipeline end to end (config/ci.yaml in a temporary directory), checked by independent routes.
+
+* the data behind Figures 6-8 against the library called directly (``linearize`` + ``eigenanalysis``
+  at every grid point, parameters built here from the config, not by ``calstudy.sweep``);
+* the report's nominal tables against ``calstudy eig --format json``;
+* provenance and CF attributes of every dataset; the scripts run on their own give the same data;
+* ``snakemake --lint``, ``snakemake --report``, a no-op rerun, invalid configurations, and a dry
+  run of a chunked sweep with the SLURM profile.
+"""
+
+from __future__ import annotations
+
+import base64
+import json
+import subprocess
+import sys
+from html.parser import HTMLParser
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+import yaml
+from snakemake.utils import update_config, validate
+
+from calstudy.claims import evaluate_claims
+from calstudy.eigen import eigenanalysis
+from calstudy.io.netcdf import config_sha256, read_dataset
+from calstudy.linearization import linearize
+from calstudy.models import MODELS, get_model
+
+REPO = Path(__file__).resolve().parents[1]
+CI = REPO / "config" / "ci.yaml"
+
+pytestmark = pytest.mark.slow
+
+
+def snakemake(workdir: Path, *args: str, timeout: float = 600) -> subprocess.CompletedProcess[str]:
+    cmd = [sys.executable, "-m", "snakemake", "--snakefile", str(REPO / "Snakefile"), "--directory", str(workdir), *args]
+    return subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, timeout=timeout)
+
+
+def expected_config() -> dict:
+    """The configuration the run sees: config.yaml with ci.yaml merged over it, validated (defaults filled)."""
+    config: dict = {}
+    for path in (REPO / "config" / "config.yaml", CI):
+        update_config(config, yaml.safe_load(path.read_text()))
+    validate(config, str(REPO / "workflow" / "schemas" / "config.schema.yaml"))
+    return config
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory) -> Path:
+    workdir = tmp_path_factory.mktemp("pipeline")
+    proc = snakemake(workdir, "--configfile", str(CI), "-j2", "reports")
+    assert proc.returncode == 0, proc.stderr[-4000:]
+    return workdir
+
+
+# -- the figure data against the library -----------------------------------------------------------
+
+
+def axis_values(axis: dict) -> np.ndarray:
+    space = np.geomspace if axis["spacing"] == "log" else np.linspace
+    return space(axis["start"], axis["stop"], axis["num"])
+
+
+def direct_eigenvalues(sweep: dict, base: dict) -> tuple[np.ndarray, np.ndarray]:
+    """σ and f of every grid point of a 1-D sweep, straight from the library, ascending frequency."""
+    model = get_model(sweep["model"])
+    (axis,) = sweep["axes"]
+    x = axis_values(axis)
+    overrides = {**base, **sweep.get("parameters", {})}
+    nominal = model.parameters(overrides)
+    sigma, freq = [], []
+    for value in x:
+        point = dict(overrides)
+        for key in axis["keys"]:
+            point[key] = nominal[key] * value if axis["relative"] else value
+        eig = eigenanalysis(linearize(model, model.parameters(point)))
+        n = len(model.dofs)
+        sigma.append(eig.growth_rate[:n])
+        freq.append(eig.frequency_hz[:n])
+    return np.array(sigma), np.array(freq)
+
+
+@pytest.mark.parametrize("figure", ["figure6", "figure7", "figure8"])
+def test_figure_data_match_the_library(run, figure):
+    config = expected_config()
+    name = config["figures"][figure]
+    sweep = config["sweeps"][name]
+    ds = read_dataset(run / "results" / "linear" / f"{name}.nc")
+    (axis,) = sweep["axes"]
+    np.testing.assert_allclose(ds[axis["name"]].values, axis_values(axis), rtol=1e-12)
+    sigma, freq = direct_eigenvalues(sweep, config["models"].get(sweep["model"], {}))
+    stored_sigma = ds["growth_rate"].transpose(axis["name"], "mode").values
+    stored_freq = ds["frequency"].transpose(axis["name"], "mode").values
+    for i in range(len(sigma)):  # tracked modes, matched to the direct ones by frequency
+        order = np.argsort(stored_freq[i])
+        np.testing.assert_allclose(stored_freq[i][order], freq[i], rtol=1e-8)
+        np.testing.assert_allclose(stored_sigma[i][order], sigma[i], rtol=1e-6, atol=1e-10)
+
+
+def test_critical_values_agree_with_sign_changes_of_the_direct_growth_rates(run):
+    config = expected_config()
+    for figure in ("figure7", "figure8"):
+        name = config["figures"][figure]
+        sweep = config["sweeps"][name]
+        ds = read_dataset(run / "results" / "linear" / f"{name}.nc")
+        (axis,) = sweep["axes"]
+        x = axis_values(axis)
+        sigma, _ = direct_eigenvalues(sweep, config["models"].get(sweep["model"], {}))
+        tol = ds["growth_rate_tolerance"].values.max()
+        crossing = np.any((sigma[:-1] > tol) & (sigma[1:] < -tol) | (sigma[:-1] < -tol) & (sigma[1:] > tol), axis=0)
+        crit = ds["critical_value"].values
+        assert np.isfinite(crit).sum() == crossing.sum(), (name, crit, crossing)
+        for c in crit[np.isfinite(crit)]:
+            assert x.min() <= c <= x.max()
+
+
+def test_modes_are_tracked_smoothly_through_the_damping_sweep(run):
+    ds = read_dataset(run / "results" / "linear" / f"{expected_config()['figures']['figure7']}.nc")
+    f = ds["frequency"].values
+    gaps = np.diff(np.sort(f[0]))
+    assert np.abs(np.diff(f, axis=0)).max() < 0.01 * gaps.min()  # no mode jumps to another one
+
+
+# -- datasets: CF, provenance, stand-alone scripts ----------------------------------------------------------
+
+
+def test_every_dataset_is_cf_complete_with_provenance(run):
+    files = sorted((run / "results").rglob("*.nc"))
+    config = expected_config()
+    assert {p.parent.name for p in files} >= {"grid", "linear", "nominal"}
+    assert not list((run / "results" / "linear").glob("*/chunk_*.nc")), "temporary chunks left behind"
+    for path in files:
+        with xr.open_dataset(path) as ds:
+            for name, var in [*ds.data_vars.items(), *ds.coords.items()]:
+                assert "units" in var.attrs and "long_name" in var.attrs, (path.name, name)
+            assert ds.attrs["config_sha256"] == config_sha256(config), path
+            assert ds.attrs["calstudy_version"] and "python" in ds.attrs["history"], path
+            assert "numpy" in json.loads(ds.attrs["package_versions"])
+
+
+def test_scripts_run_on_their_own_give_the_same_grid(run, tmp_path):
+    out = tmp_path / "grid.nc"
+    cmd = [
+        sys.executable,
+        str(REPO / "workflow" / "scripts" / "grid.py"),
+        "--configfile",
+        str(REPO / "config" / "config.yaml"),
+        "--configfile",
+        str(CI),
+        "--sweep",
+        "bedding",
+        "--output",
+        str(out),
+    ]
+    proc = subprocess.run(cmd, capture_output=True, text=True, cwd=tmp_path, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    alone, piped = read_dataset(out), read_dataset(run / "results" / "grid" / "bedding.nc")
+    xr.testing.assert_identical(alone.drop_attrs(), piped.drop_attrs())
+    assert alone.attrs["config_sha256"] == piped.attrs["config_sha256"]
+
+
+# -- the report ---------------------------------------------------------------------------------------------
+
+
+class ReportParser(HTMLParser):
+    def __init__(self) -> None:
+        super().__init__()
+        self.table: str | None = None
+        self.values: dict[str, dict[str, list[float]]] = {}
+        self.images: list[str] = []
+        self.verdicts: list[str] = []
+        self._verdict = False
+
+    def handle_starttag(self, tag, attrs):
+        a = dict(attrs)
+        if tag == "table":
+            self.table = a.get("id")
+        elif tag == "img":
+            self.images.append(a["src"])
+        elif tag == "td" and a.get("data-key") and self.table and self.table.startswith("nominal-"):
+            self.values.setdefault(self.table.removeprefix("nominal-"), {}).setdefault(a["data-key"], []).append(
+                float(a["data-value"])
+            )
+        elif tag == "span" and "verdict" in (a.get("class") or "") and self.table == "claims-table":
+            self._verdict = True
+
+    def handle_data(self, data):
+        if self._verdict:
+            self.verdicts.append(data)
+            self._verdict = False
+
+
+@pytest.fixture(scope="module")
+def report(run) -> ReportParser:
+    p = ReportParser()
+    p.feed((run / "reports" / "index.html").read_text())
+    return p
+
+
+@pytest.mark.parametrize("model", list(MODELS))
+def test_report_nominal_table_matches_calstudy_eig(run, report, model):
+    overrides = expected_config()["models"].get(model, {})
+    args = [f"--set={k}={v!r}" for k, v in overrides.items()]
+    proc = subprocess.run(
+        [sys.executable, "-m", "calstudy", "eig", model, *args, "--format", "json"], capture_output=True, text=True, timeout=120
+    )
+    assert proc.returncode == 0, proc.stderr
+    rows = json.loads(proc.stdout)["eigenvalues"]
+    table = report.values[model]
+    assert len(table["growth_rate"]) == len(rows)
+    for key in ("growth_rate", "frequency_hz", "damping_ratio", "condition_number"):
+        np.testing.assert_allclose(table[key], [r[key] for r in rows], rtol=1e-9, atol=1e-12, err_msg=key)
+
+
+def test_report_embeds_the_figures_and_judges_the_stored_data(run, report):
+    images = [base64.b64decode(src.split(",", 1)[1]) for src in report.images]
+    for name in ("figure6.png", "figure7.png", "figure8.png"):
+        png = (run / "reports" / name).read_bytes()
+        assert png in images, name
+        assert (run / "reports" / name.replace(".png", ".svg")).read_text().lstrip().startswith("<?xml")
+    config = expected_config()
+    maps = [run / "reports" / f"stability_map_{s}.png" for s in config["figures"]["stability_maps"]]
+    assert all(p.read_bytes() in images for p in maps)
+    lin = {k: read_dataset(run / "results" / "linear" / f"{config['figures'][k]}.nc") for k in ("figure7", "figure8")}
+    nominal = read_dataset(run / "results" / "nominal" / f"{config['claims']['nominal_model']}.nc")
+    claims = evaluate_claims(lin["figure7"], lin["figure8"], nominal, config["claims"])
+    assert report.verdicts == [c.verdict for c in claims]
+    html = (run / "reports" / "index.html").read_text()
+    for needle in ('id="errata"', "E11", 'id="provenance"', config_sha256(config), "snakemake -j2"):
+        assert needle in html, needle
+
+
+# -- snakemake itself -----------------------------------------------------------------------------------------
+
+
+def test_rerun_has_nothing_to_do(run):
+    proc = snakemake(run, "--configfile", str(CI), "-n", "reports")
+    assert proc.returncode == 0 and "Nothing to be done" in proc.stdout + proc.stderr
+
+
+def test_snakemake_report_with_captions(run):
+    out = run / "snakemake-report.html"
+    proc = snakemake(run, "--configfile", str(CI), "--report", str(out))
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    text = out.read_text()
+    assert "Figure 6 of the paper, rebuilt" in text and "Stability map over two parameters" in text
+
+
+def test_lint_finds_only_the_documented_software_deployment_lint(tmp_path):
+    """`snakemake --lint` is clean except one finding by design (README, "The study pipeline").
+
+    Every rule gets "Specify a conda environment or container": the project pins one Python
+    environment in requirements-lock.txt instead of per-rule conda/container environments.
+    """
+    proc = snakemake(tmp_path, "--lint")
+    out = proc.stdout + proc.stderr
+    rules = [line.split()[3] for line in out.splitlines() if line.startswith("Lints for rule")]
+    titles = {line.strip()[2:] for line in out.splitlines() if line.startswith("    * ")}
+    assert "Lints for snakefile" not in out
+    assert titles == {"Specify a conda environment or container for each rule.:"}, titles
+    assert {"grid", "linear", "linear_chunk", "nominal", "figure6", "report_html"} <= set(rules)
+
+
+@pytest.mark.parametrize(
+    ("text", "needles"),
+    [
+        (  # a bad value: k_by scaled by 0
+            "sweeps:\n  bedding:\n    axes:\n"
+            "      - {name: kby_scale, keys: [kby], relative: true, start: 0.0, stop: 4.0, num: 5}\n",
+            ["sweeps.bedding", "kby = 0.0", "must be > 0"],
+        ),
+        (  # a bad key
+            "sweeps:\n  damping:\n    axes:\n      - {name: d_scale, keys: [d1x], start: 0.0, stop: 4.0, num: 5, colour: red}\n",
+            ["sweeps.damping.axes[0].colour", "'red'", "unknown key"],
+        ),
+    ],
+    ids=["bad-value", "bad-key"],
+)
+def test_invalid_config_stops_before_any_job(tmp_path, text, needles):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(text)
+    proc = snakemake(tmp_path, "--configfile", str(CI), str(bad), "-j2", "reports", timeout=120)
+    assert proc.returncode != 0
+    for needle in needles:
+        assert needle in proc.stderr, (needle, proc.stderr[-2000:])
+    for folder in ("results", "reports", "logs", "benchmarks"):
+        assert not (tmp_path / folder).exists(), folder
+
+
+def test_chunked_sweep_dry_run_with_the_slurm_profile(tmp_path):
+    (tmp_path / "chunked.yaml").write_text("chunks: 4\n")
+    proc = snakemake(
+        tmp_path, "--configfile", str(CI), str(tmp_path / "chunked.yaml"), "--profile", str(REPO / "profiles" / "slurm"), "-n"
+    )
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    out = proc.stdout + proc.stderr
+    stats = out[out.index("Job stats:") :].splitlines()
+    counts = {parts[0]: int(parts[1]) for parts in (line.split() for line in stats[3:]) if len(parts) == 2 and parts[1].isdigit()}
+    sweeps = len(expected_config()["sweeps"])
+    assert counts["linear_chunk"] == 4 * sweeps and counts["linear"] == sweeps and counts["grid"] == sweeps
+    assert "slurm_partition=compute" in out and "mem_mb=4000" in out  # the profile's per-rule resources

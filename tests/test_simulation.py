@@ -43,7 +43,7 @@ def test_stability_function_is_eighth_order() -> None:
 
 def test_amplitude_error_per_step_as_documented() -> None:
     """The docstring's numbers: 1 - |R(iθ)| at θ = 2π/20 and 0.5, and stability up to θ = 3 (RK4: > 2.83 unstable)."""
-    assert 1 - abs(stability_function(2j * math.pi / 20)) == pytest.approx(1.9e-13, rel=0.1)
+    assert 1 - abs(stability_function(2j * math.pi / 20)) == pytest.approx(2.1e-13, rel=0.05)
     assert 1 - abs(stability_function(0.5j)) == pytest.approx(2.2e-11, rel=0.05)
     theta = np.linspace(0.01, 5.5, 200)
     assert np.all(np.abs(stability_function(1j * theta)) <= 1.0 + 1e-15)

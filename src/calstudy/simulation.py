@@ -27,27 +27,29 @@ scheme can, and its error is known in closed form for the linear part. For
 =============  ==================  ==================  =====================
 θ = ω h        RK4: 1 - |R|        DOP853: 1 - |R|     DOP853 phase error/θ
 =============  ==================  ==================  =====================
-0.314 (20/T)   6.6e-6              1.9e-13             4.5e-12
+0.314 (20/T)   6.6e-6              2.1e-13             6.1e-12
 0.5            1.1e-4              2.2e-11             2.5e-10
 1.0            6.9e-3 (RK4 unfit)  2.4e-8              6.3e-8
-3.0            unstable (> 2.83)   1.5e-3 (stable)     —
+3.0            unstable (> 2.83)   1.5e-3 (stable)     1.7e-4
 =============  ==================  ==================  =====================
 
 (computed from the tableaux; ``tests/test_simulation.py`` checks them). With
 the default **20 steps per period of the excited mode** (``θ = 2π/20``) DOP853's
-amplitude error is ``1.9e-13`` per step, ``3.8e-12`` per cycle: a growth-rate
-bias of ``6e-13 ω``, i.e. ``7e-10`` 1/s for the 185 Hz pair (``3e-8`` of its
-``σ = -0.0256`` 1/s) and ``7e-11`` 1/s for the 17 Hz mode (``2e-9`` of ``σ``) —
-eight orders of magnitude below the 1e-4-per-cycle level. RK4 at the same
-step would be off by ``6.6e-6`` per step, i.e. 96 % of the 185 Hz pair's ``σ``
-(it needs ~90 steps per period to reach 5e-4); DOP853's 12 stages per step are
-cheaper than RK4's 4 at the steps RK4 would need.
+amplitude error is ``2.1e-13`` per step, ``4.3e-12`` per cycle: a growth-rate
+bias of ``6.8e-13 ω``, i.e. ``7.9e-10`` 1/s for the 185 Hz pair (``3e-8`` of its
+``σ = -0.0256`` 1/s); the 17 Hz mode, whose step is capped (below) at
+``θ = 0.28``, is biased by ``2.5e-11`` 1/s (``8e-10`` of ``σ``) — seven orders of
+magnitude below the 1e-4-per-cycle level. RK4 at the same step would be off
+by ``6.6e-6`` per step, i.e. 96 % of the 185 Hz pair's ``σ`` (it needs ~90 steps
+per period to reach 5e-4); DOP853's 12 stages per step are cheaper than
+RK4's 4 at the steps RK4 would need. The verification measures the bias
+anyway, by halving the step (:mod:`calstudy.verification`).
 
 Each run's step is tied to its excited mode and capped by the highest
 frequency of the linearised system: ``h = min(1/(20 f_mode), 3/ω_max)``. The
 cap keeps every other mode inside DOP853's stability interval with a wide
 margin (``|R(3i)| = 0.9985``; the interval ends near ``θ = 5.9``); modes not
-excited are resolved less finely in a low-mode run (a 17 Hz run takes 2.3
+excited are resolved less finely in a low-mode run (a 17 Hz run takes 2.1
 steps per 185 Hz period), which does not matter: the initial state carries
 none of them, and the extraction projects them out exactly.
 

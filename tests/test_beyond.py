@@ -146,3 +146,19 @@ def test_bad_input() -> None:
         amplitude_study(model, p, modes=[7])
     with pytest.raises(ValueError, match="duration"):
         amplitude_study(model, p, modes=[2], duration=-1.0)
+
+
+def test_short_run_round_trips_through_netcdf(tmp_path) -> None:
+    """Shorter than a period of mode 2: rates and fits that cannot be resolved are NaN, and the dataset is writable."""
+    from calstudy.io.netcdf import read_dataset, write_dataset
+
+    model = get_model("two-roller")
+    result = amplitude_study(
+        model, model.parameters(), modes=[2, 3], amplitude_ratios=[1e-3, 2.0], duration=0.03, steps_per_period=8, step_checks=1
+    )
+    ds = result.dataset
+    assert math.isnan(float(ds["growth_rate_fit"].sel(mode=2).isel(amplitude=0)))  # < 2 periods of 30.6 Hz
+    assert math.isfinite(float(ds["growth_rate_fit"].sel(mode=3).isel(amplitude=0)))
+    back = read_dataset(write_dataset(ds, tmp_path / "beyond.nc", config_hash="t", history="t"))
+    assert list(back["motion"].values.ravel()) == list(ds["motion"].values.ravel())
+    np.testing.assert_array_equal(back["first_lift_off_time"].values, ds["first_lift_off_time"].values)

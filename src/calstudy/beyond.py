@@ -326,7 +326,7 @@ def _envelope(ds: xr.Dataset, eig: Eigenanalysis, mode: int, windows: list[np.nd
 
 
 def _rate(t: np.ndarray, size: np.ndarray) -> tuple[float, float]:
-    if t.size < 3 or np.any(size <= 0):
+    if t.size < 5 or np.any(size <= 0):  # fit_line needs >= 5 samples for a line with an error
         return math.nan, math.nan
     fit = fit_line(t, np.log(size))
     return fit.slope, fit.slope_se

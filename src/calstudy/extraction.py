@@ -10,18 +10,27 @@ Method
    nonlinear terms is a small ripple at harmonics of the mode.
 2. **Linear least squares** of ``log |η|`` and of the unwrapped ``arg η``
    against ``t``: the slopes are ``σ`` and ``ω`` (:func:`fit_modal_signal`).
-   The fit window spans a whole number of periods from the first sample, so
-   a ripple at a harmonic of the mode averages out (its leakage into the
-   slope falls like ``1/(ω T²)`` instead of ``1/T``).
-3. **Uncertainty.** The residuals are not independent (the ripple and any
-   roundoff drift are smooth in time), so the least-squares standard error is
-   inflated by the AR(1) factor ``sqrt((1 + ρ)/(1 - ρ))`` with ``ρ`` the lag-one
-   autocorrelation of the residuals (the effective number of independent
-   samples is ``n (1 - ρ)/(1 + ρ)``). As a second estimate, the window is
-   split into two halves of equal whole numbers of periods and each is
-   fitted: half their difference, ``|σ₁ - σ₂|/2``, catches slow trends that a
-   residual-based error cannot. The reported uncertainty is the larger of
-   the two (for ``σ`` and for ``ω`` separately).
+   The nonlinear ripple is fitted along as nuisance terms: the first
+   :data:`HARMONICS` harmonics of the mode, each with an amplitude that may
+   change linearly over the window (the ripple follows the mode's
+   amplitude), see :func:`fit_line`. The fit window spans a whole number of
+   periods from the first sample, so what is left of a ripple averages out
+   (its leakage into the slope falls like ``1/(ω T²)`` instead of ``1/T``).
+   On the two-roller's 185 Hz pair at ``1e-3 (h1 - h0)`` the harmonic terms
+   reduce the residual from 7e-5 to 4e-9 and the error of ``σ`` from 4e-4
+   to 5e-8 of itself (a plain line fit is available with ``harmonics=0``).
+3. **Uncertainty.** The residuals are not independent, so two
+   residual-based standard errors are computed and the larger is kept: the
+   ordinary one inflated by the AR(1) factor ``sqrt((1 + ρ)/(1 - ρ))`` (``ρ``
+   the lag-one autocorrelation of the residuals; the effective number of
+   independent samples is ``n (1 - ρ)/(1 + ρ)``) for a smooth stationary
+   residual, and one for white noise plus a random walk, fitted to the
+   residual's increments — the integrated round-off of a simulation is a
+   random walk, which a stationary model underestimates. As a third
+   estimate the window is split into two halves of equal whole numbers of
+   periods and each is fitted: half their difference, ``|σ₁ - σ₂|/2``,
+   catches slow trends. The reported uncertainty is the largest (for ``σ``
+   and for ``ω`` separately).
 
 Examples
 --------
@@ -236,11 +245,15 @@ def fit_modal_signal(
         Number of whole periods to fit (default: as many as fit in the record).
     t_start
         Start of the window (default: the first sample).
+    harmonics
+        Harmonics of the mode fitted as nuisance terms (fewer where the
+        window has too few samples or they would exceed the Nyquist
+        frequency; 0: a straight line).
 
     Raises
     ------
     ValueError
-        If fewer than two whole periods (of at least 8 samples each) fit.
+        If fewer than two whole periods (of at least 6 samples each) fit.
     """
     t = np.asarray(t, dtype=float)
     eta = np.asarray(eta, dtype=complex)
@@ -261,13 +274,17 @@ def fit_modal_signal(
     if k < 2 or k > available:
         raise ValueError(f"periods = {k} is not allowed: need 2 <= periods <= {available} (whole periods in the record)")
     samples_per_period = (t.size - 1) / ((t[-1] - t0) / period)
-    if samples_per_period < 8:
-        raise ValueError(f"only {samples_per_period:.1f} samples per period: need >= 8 to unwrap the phase and fit")
+    if samples_per_period < 6:
+        raise ValueError(f"only {samples_per_period:.1f} samples per period: need >= 6 to unwrap the phase and fit")
     logamp = np.log(np.abs(eta))
     omega = abs(rough)
 
+    # harmonics below the Nyquist frequency, and few enough for the window's samples
+    nyquist = max(int((samples_per_period - 1.0) // 2), 0)
+
     def fits(mask: np.ndarray) -> tuple[LineFit, LineFit]:
-        kw = dict(omega=omega, harmonics=harmonics)
+        used = max(min(harmonics, nyquist, (int(np.count_nonzero(mask)) - 5) // 4), 0)
+        kw = dict(omega=omega, harmonics=used)
         return fit_line(t[mask], logamp[mask], **kw), fit_line(t[mask], phase[mask], **kw)
 
     whole = _whole_periods(t, t0, period, k)

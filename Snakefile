@@ -5,9 +5,9 @@
 #
 # One .smk per step under workflow/rules/, thin scripts under workflow/scripts/ (each also
 # runnable on its own, see its --help), the configuration schema in workflow/schemas/.
-# Paths to the repository's own files are resolved from workflow.basedir, so the workflow
-# runs from any working directory (--directory/-d): results/, reports/, logs/ and
-# benchmarks/ are written below the working directory.
+# Paths to the repository's own files are resolved from this file's directory, so the
+# workflow runs from any working directory (--directory/-d) and can be included from another
+# Snakefile: results/, reports/, logs/ and benchmarks/ are written below the working directory.
 
 import os
 
@@ -16,7 +16,7 @@ from snakemake.utils import min_version
 min_version("9.0")
 
 
-configfile: os.path.join(workflow.basedir, "config", "config.yaml")
+configfile: os.path.join(workflow.current_basedir.get_path_or_uri(secret_free=True), "config", "config.yaml")
 
 
 report: "workflow/report/workflow.rst"

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import base64
 import json
+import shutil
 import subprocess
 import sys
 from html.parser import HTMLParser
@@ -35,8 +36,9 @@ CI = REPO / "config" / "ci.yaml"
 pytestmark = pytest.mark.slow
 
 
-def snakemake(workdir: Path, *args: str, timeout: float = 600) -> subprocess.CompletedProcess[str]:
-    cmd = [sys.executable, "-m", "snakemake", "--snakefile", str(REPO / "Snakefile"), "--directory", str(workdir), *args]
+def snakemake(workdir: Path, *args: str, timeout: float = 600, snakefile: Path | None = None) -> subprocess.CompletedProcess[str]:
+    snakefile = snakefile or REPO / "Snakefile"
+    cmd = [sys.executable, "-m", "snakemake", "--snakefile", str(snakefile), "--directory", str(workdir), *args]
     return subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, timeout=timeout)
 
 
@@ -47,6 +49,18 @@ def expected_config() -> dict:
         update_config(config, yaml.safe_load(path.read_text()))
     validate(config, str(REPO / "workflow" / "schemas" / "config.schema.yaml"))
     return config
+
+
+def job_counts(out: str) -> dict[str, int]:
+    """The "Job stats" table of a snakemake run or dry run: jobs per rule."""
+    lines = out[out.index("Job stats:") :].splitlines()[3:]
+    counts = {}
+    for line in lines:
+        parts = line.split()
+        if len(parts) != 2 or not parts[1].isdigit():
+            break
+        counts[parts[0]] = int(parts[1])
+    return counts
 
 
 @pytest.fixture(scope="module")
@@ -298,8 +312,30 @@ def test_chunked_sweep_dry_run_with_the_slurm_profile(tmp_path):
     )
     assert proc.returncode == 0, proc.stderr[-3000:]
     out = proc.stdout + proc.stderr
-    stats = out[out.index("Job stats:") :].splitlines()
-    counts = {parts[0]: int(parts[1]) for parts in (line.split() for line in stats[3:]) if len(parts) == 2 and parts[1].isdigit()}
+    counts = job_counts(out)
     sweeps = len(expected_config()["sweeps"])
     assert counts["linear_chunk"] == 4 * sweeps and counts["linear"] == sweeps and counts["grid"] == sweeps
     assert "slurm_partition=compute" in out and "mem_mb=4000" in out  # the profile's per-rule resources
+
+
+def test_a_later_stage_adds_a_report_section_through_report_extra_inputs(run, tmp_path):
+    """The hook for the verification stage: a Snakefile that includes the workflow adds an input."""
+    work = tmp_path / "work"
+    shutil.copytree(run, work, symlinks=True)
+    wrapper = tmp_path / "Snakefile"
+    wrapper.write_text(
+        f'include: "{REPO / "Snakefile"}"\n\n\n'
+        'REPORT_EXTRA_INPUTS["verification"] = "reports/verification.csv"\n\n\n'
+        "rule fake_verification:\n"
+        '    output:\n        "reports/verification.csv",\n'
+        '    log:\n        "logs/fake_verification.log",\n'
+        "    shell:\n        \"printf 'model,case,growth_rate_linear\\\\ntwo-roller,nominal,-0.0124\\\\n' > {output}\"\n"
+    )
+    proc = snakemake(work, "--configfile", str(CI), "-j2", "reports", snakefile=wrapper)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    ran = job_counts(proc.stdout + proc.stderr)
+    assert set(ran) == {"fake_verification", "report_html", "reports", "total"}, ran  # nothing else was redone
+    html = (work / "reports" / "index.html").read_text()
+    section = html[html.index('<section id="verification">') :]
+    assert "<th>growth_rate_linear</th>" in section and '<td class="num">-0.0124</td>' in section
+    assert html.index('id="verification"') < html.index('id="errata"')

@@ -13,8 +13,9 @@ from calstudy.models import MODELS, get_model
 from calstudy.parameters import ParameterError
 from calstudy.sweep import sweep_spec_from_config
 
-#: The repository (where docs/, workflow/ and config/ live), whatever the working directory.
-REPO = workflow.basedir
+#: The repository (where docs/, workflow/ and config/ live), whatever the working directory
+#: and whichever Snakefile includes this workflow.
+REPO = os.path.normpath(os.path.join(workflow.current_basedir.get_path_or_uri(secret_free=True), "..", ".."))
 
 
 def _location(path) -> str:
@@ -37,7 +38,14 @@ def _schema_error(error: jsonschema.ValidationError) -> str:
             )
     if error.validator == "required":
         return f"{where}: {error.message}"
-    return f"{where} = {error.instance!r} is not allowed: {error.message}"
+    hint = ""
+    if error.validator == "type" and isinstance(error.instance, str):
+        try:
+            float(error.instance)
+            hint = " (YAML reads an exponent without sign, e.g. 1.2e12, as text: write 1.2e+12)"
+        except ValueError:
+            pass
+    return f"{where} = {error.instance!r} is not allowed: {error.message}{hint}"
 
 
 def _check_config(config) -> dict:

@@ -225,3 +225,10 @@ def test_evaluate_claims_uses_the_configured_bands():
     assert [c.number for c in claims] == [1, 2, 3, 4, 5]
     assert claims[4].verdict == NOT_REPRODUCED  # 185.2 Hz lies outside 190-210 Hz
     assert all(c.evidence for c in claims)
+
+
+def test_nonlinearity_of_sigma_in_the_damping():
+    linear = damping_stabilises(sweep("d_scale", D, -np.outer(D, RATES)))
+    curved = damping_stabilises(sweep("d_scale", D, -np.outer(D**2, RATES)))
+    assert linear.numbers["nonlinearity"] < 1e-12
+    assert curved.numbers["nonlinearity"] > 0.01

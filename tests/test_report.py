@@ -21,6 +21,7 @@ from calstudy.report import (
     claims_section,
     errata_section,
     figures_section,
+    findings_html,
     markdown_to_html,
     nominal_section,
     provenance_section,
@@ -202,3 +203,27 @@ def test_provenance_lists_commands_hash_and_marks_stale_datasets():
     html = provenance_section(prov).body
     assert "a" * 64 in html and "snakemake -j2 reports" in html and "numpy" in html
     assert html.count("an earlier config") == 1
+
+
+def test_findings_follow_the_evidence_numbers():
+    stable = [
+        Claim(1, "", "", REPRODUCED, "", {"unstable_points": 0, "marginal_points": 1, "nonlinearity": 1e-9}),
+        Claim(
+            4,
+            "",
+            "",
+            PARTLY,
+            "",
+            {
+                "unstable_modes": [],
+                "least_stable_mode": 1,
+                "growth_rate": [-0.03, -0.0124],
+                "frequency_hz": [17.2, 30.58],
+                "bearing_decay_rates": {"x1 bearing": -0.031},
+            },
+        ),
+    ]
+    text = findings_html(stable)
+    assert "<strong>stable</strong>" in text and "30.58 Hz" in text and "falls linearly" in text and "-0.031" in text
+    unstable = [Claim(4, "", "", REPRODUCED, "", {"unstable_modes": [1], "least_stable_mode": 1})]
+    assert "stable</strong>" not in findings_html(unstable)

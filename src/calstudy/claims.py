@@ -205,7 +205,11 @@ def damping_stabilises(ds: xr.Dataset, settings: ClaimSettings | None = None) ->
         bool(np.all(np.diff(sigma[:, j]) <= tol[1:, j] + tol[:-1, j]) and sigma[-1, j] < sigma[0, j] - tol[0, j] - tol[-1, j])
         for j in range(sigma.shape[1])
     ]
-    slopes = [float(np.polyfit(x, sigma[:, j], 1)[0]) if len(x) > 1 else math.nan for j in range(sigma.shape[1])]
+    fits = [np.polyfit(x, sigma[:, j], 1) if len(x) > 1 else np.array([math.nan, math.nan]) for j in range(sigma.shape[1])]
+    slopes = [float(f[0]) for f in fits]
+    scale = float(np.nanmax(np.abs(sigma))) or 1.0
+    # how far σ is from a straight line in the swept value (0: exactly linear), relative to max |σ|
+    nonlinearity = max(float(np.nanmax(np.abs(sigma[:, j] - np.polyval(fits[j], x)))) / scale for j in range(sigma.shape[1]))
     unstable, marginal = _stability_words(smax, tmax)
     crossings = _crossings(ds, labels)
     if falls and monotone and all(mode_falls):
@@ -246,6 +250,7 @@ def damping_stabilises(ds: xr.Dataset, settings: ClaimSettings | None = None) ->
             "sigma_max_last": float(smax[-1]),
             "monotone": monotone,
             "slopes": slopes,
+            "nonlinearity": nonlinearity,
             "unstable_points": unstable,
             "marginal_points": marginal,
         },

@@ -208,11 +208,13 @@ def findings_html(claims: Sequence[Claim]) -> str:
                 + "."
             )
         if c1 is not None and c1.numbers.get("unstable_points") == 0 and c1.numbers.get("marginal_points", 0) > 0:
+            linear = c1.numbers.get("nonlinearity", 1.0) < 1e-3
             text += (
-                " Over the damping sweep every growth rate is proportional to the bearing damping, and with undamped "
-                "bearings it is zero within round-off (marginally stable), not positive: the nonconservative nip forces "
-                "barely move the eigenvalues. Their coupling is one-sided — the x forces depend on the nip compression "
-                "y1 + y2, the y forces on x only through the small tilt of the line of centres."
+                " Over the damping sweep every growth rate "
+                + ("falls linearly with the bearing damping" if linear else "falls with the bearing damping")
+                + ", and with undamped bearings it is zero within round-off (marginally stable), not positive: the "
+                "nonconservative nip forces barely move the eigenvalues. Their coupling is one-sided — the x forces "
+                "depend on the nip compression y1 + y2, the y forces on x only through the small tilt of the line of centres."
             )
         text += (
             " The self-excitation near 30 Hz that the paper reads off Figures 6–8 is therefore not reproduced; the "

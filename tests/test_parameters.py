@@ -136,3 +136,11 @@ def test_cli_json_contract() -> None:
     assert len(freqs) == 4 and freqs == sorted(freqs) and min(freqs) >= 0
     for e in data["eigenvalues"]:
         assert {"growth_rate", "frequency_hz", "damping_ratio"} <= set(e)
+
+
+def test_cli_bench_json_contract() -> None:
+    out = _cli("bench", "--format", "json", "--quick", "--points", "50")
+    assert out.returncode == 0, out.stderr
+    data = json.loads(out.stdout)
+    for key in ("linear_points_per_s", "eig_only_points_per_s", "rhs_evals_per_s", "rhs_naive_evals_per_s"):
+        assert data[key] > 0

@@ -108,10 +108,15 @@ def sticking_point(cos_beta_stick: np.ndarray, r: np.ndarray | float, s_hat: np.
     return np.where(c >= 1.0, 0.0, np.where(c <= cos_hat, s_hat, np.minimum(inside, s_hat)))
 
 
-def _two_pieces(split: np.ndarray, s_hat: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    s_a, w_a = gauss_legendre(0.0, split, n)
-    s_p, w_p = gauss_legendre(split, s_hat, n)
-    return s_a, w_a, s_p, w_p
+def _two_pieces(split: np.ndarray, s_hat: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Nodes and weights of both pieces, ``[0, split]`` then ``[split, s_hat]``, as one axis of ``2n``."""
+    split = np.asarray(split, dtype=float)
+    s_hat = np.broadcast_to(np.asarray(s_hat, dtype=float), split.shape)
+    lo = np.stack([np.zeros_like(split), split], axis=-1)
+    hi = np.stack([split, s_hat], axis=-1)
+    nodes, weights = gauss_legendre(lo, hi, n)  # (..., 2, n)
+    shape = (*split.shape, 2 * n)
+    return nodes.reshape(shape), weights.reshape(shape)
 
 
 def slip_face_force(
@@ -142,19 +147,17 @@ def slip_face_force(
         Gauss–Legendre nodes per piece.
     """
     s_st = sticking_point(cos_beta_stick, r, s_hat)
-    s_a, w_a, s_p, w_p = _two_pieces(s_st, s_hat, nodes)
-    rr = np.asarray(r)[..., None]
-    load_a = bedding_line_load(kby, compression, r, r_other, s_a)
-    load_p = bedding_line_load(kby, compression, r, r_other, s_p)
-    sin_a = s_a / rr
-    sin_p = s_p / rr
-    cos_a = np.sqrt(1.0 - np.square(sin_a))
-    cos_p = np.sqrt(1.0 - np.square(sin_p))
-    mu_ = np.asarray(mu)[..., None]
-    normal = np.sum(w_a * load_a, axis=-1) + np.sum(w_p * load_p, axis=-1)
-    tangential = np.sum(w_a * load_a * friction_tangent_ratio(sin_a, cos_a, mu_, True), axis=-1) + np.sum(
-        w_p * load_p * friction_tangent_ratio(sin_p, cos_p, mu_, False), axis=-1
-    )
+    s, w = _two_pieces(s_st, s_hat, nodes)  # active piece first, then the passive one
+    load = bedding_line_load(kby, compression, r, r_other, s)
+    sin_b = s / np.asarray(r)[..., None]
+    cos_b = np.sqrt(1.0 - np.square(sin_b))
+    # upper signs of Eqs. (6a)/(19a) on the active piece, lower signs on the passive one
+    sign = np.repeat([1.0, -1.0], nodes)
+    mu_s = np.asarray(mu)[..., None] * sign
+    ratio = (sin_b - mu_s * cos_b) / (cos_b + mu_s * sin_b)
+    wl = w * load
+    normal = np.sum(wl, axis=-1)
+    tangential = np.sum(wl * ratio, axis=-1)
     return FaceForce(normal=normal, tangential=tangential, s_stick=s_st)
 
 

@@ -121,7 +121,7 @@ class Parameters(Mapping[str, Any]):
     geometry, friction denominators, slip regime).
     """
 
-    __slots__ = ("_specs", "_values", "model")
+    __slots__ = ("_shape", "_specs", "_values", "model")
 
     def __init__(self, model: str, specs: tuple[ParameterSpec, ...], overrides: Mapping[str, Any]) -> None:
         known = {s.key for s in specs}
@@ -142,6 +142,7 @@ class Parameters(Mapping[str, Any]):
         self.model = model
         self._specs = specs
         self._values = values
+        self._shape = next(iter(shapes), ())
 
     # Mapping interface -------------------------------------------------
     def __getitem__(self, key: str) -> Any:
@@ -171,10 +172,7 @@ class Parameters(Mapping[str, Any]):
     @property
     def shape(self) -> tuple[int, ...]:
         """Common shape of array-valued parameters (``()`` for a single point)."""
-        for v in self._values.values():
-            if np.ndim(v):
-                return tuple(np.shape(v))
-        return ()
+        return self._shape
 
     def expanded(self, extra_axes: int) -> Parameters:
         """The same values with ``extra_axes`` trailing singleton axes on arrays.

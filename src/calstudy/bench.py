@@ -1,0 +1,130 @@
+"""Benchmarks behind ``calstudy bench`` (speed figures, printed, never asserted in tests).
+
+All figures are for the ``two-roller`` model at Table 1 values, measured in one
+run on this machine:
+
+* ``linear_points_per_s`` — end to end over a ``k_by`` sweep: nonlinear nip
+  forces, numerical linearisation, scaled generalised eigenproblem with left
+  and right eigenvectors (:func:`calstudy.linearization.linearize` +
+  :func:`calstudy.eigen.eigenanalysis`).
+* ``eig_only_points_per_s`` — LAPACK alone (``ggev`` through
+  :func:`scipy.linalg.eig`) on the very same scaled pencils.
+* ``linear_points_per_s_<N>`` — the end-to-end rate at grid sizes 10², 10³, 10⁴
+  (cost grows linearly with the grid when the rate is flat).
+* ``rhs_evals_per_s`` — states per second of the full first-order right-hand
+  side ``[q̇, M⁻¹(F0 + Q(q, q̇) - D_b q̇ - K_b q)]``
+  (:class:`calstudy.simulation.EquationsOfMotion`) for a batch of 256 states,
+  the size of the batches the verification stage integrates (all cases, modes
+  and convergence variants of a model at once); ``rhs_evals_per_s_batch_64``
+  and ``rhs_single_evals_per_s`` (one state per call) for comparison.
+* ``rhs_naive_evals_per_s`` — the baseline a user would write: the paper's
+  integrals with :func:`scipy.integrate.quad` at every evaluation, one state
+  at a time (:mod:`calstudy.naive`).
+"""
+
+from __future__ import annotations
+
+import platform
+import time
+from collections.abc import Callable
+
+import numpy as np
+import scipy.linalg
+
+from . import __version__
+from .eigen import _scaling, eigenanalysis
+from .linearization import linearize
+from .models import get_model
+
+__all__ = ["run_benchmarks"]
+
+
+def _best_rate(work: Callable[[], int], repeats: int) -> float:
+    """Items per second of the fastest of ``repeats`` runs of ``work`` (which returns its item count)."""
+    best = 0.0
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        items = work()
+        dt = time.perf_counter() - t0
+        best = max(best, items / dt)
+    return best
+
+
+def run_benchmarks(points: int = 2000, quick: bool = False) -> dict[str, float | str]:
+    """Measure the figures listed in the module docstring; returns a flat mapping."""
+    model = get_model("two-roller")
+    repeats = 1 if quick else 3
+    out: dict[str, float | str] = {
+        "calstudy_version": __version__,
+        "machine": platform.machine(),
+        "python": platform.python_version(),
+    }
+
+    def sweep_params(n: int):
+        return model.parameters(kby=np.linspace(4e11, 1.6e12, n))
+
+    p = sweep_params(points)
+    system = linearize(model, p)
+    a, b = system.first_order()
+    row, col = _scaling(system)
+    a_s = row[..., :, None] * a * col[..., None, :]
+    b_s = row[..., :, None] * b * col[..., None, :]
+
+    def end_to_end() -> int:
+        eigenanalysis(linearize(model, p))
+        return points
+
+    def lapack_only() -> int:
+        scipy.linalg.eig(a_s, b_s, left=True, right=True)
+        return points
+
+    out["linear_points_per_s"] = _best_rate(end_to_end, repeats)
+    out["eig_only_points_per_s"] = _best_rate(lapack_only, repeats)
+    out["linear_fraction_of_eig_only"] = float(out["linear_points_per_s"]) / float(out["eig_only_points_per_s"])
+    for n in (100, 1000) if quick else (100, 1000, 10000):
+        pn = sweep_params(n)
+        out[f"linear_points_per_s_{n}"] = _best_rate(lambda pn=pn, n=n: (eigenanalysis(linearize(model, pn)), n)[1], repeats)
+
+    from .simulation import EquationsOfMotion
+
+    base = model.parameters()
+    f0 = model.prestress(base)
+    rhs = EquationsOfMotion(model, base)
+    rng = np.random.default_rng(0)
+    big = 256
+    q = rng.normal(scale=[1e-6, 1e-7, 1e-6, 1e-7], size=(big, 4))
+    qd = rng.normal(scale=1e-4, size=(big, 4))
+    z = np.concatenate([q, qd], axis=-1)
+    calls = 20 if quick else 200
+
+    def rhs_batch(size: int) -> Callable[[], int]:
+        zb = z[:size]
+
+        def work() -> int:
+            for _ in range(calls):
+                rhs(zb)
+            return calls * size
+
+        return work
+
+    out["rhs_evals_per_s"] = _best_rate(rhs_batch(big), repeats)
+    out["rhs_evals_per_s_batch_64"] = _best_rate(rhs_batch(64), repeats)
+    out["rhs_single_evals_per_s"] = _best_rate(rhs_batch(1), repeats)
+    out["rhs_batch_size"] = float(big)
+    batch = big
+
+    from .naive import naive_nip_forces
+
+    kb = np.diag(model.bearing_stiffness(base))
+    db = np.diag(model.bearing_damping(base))
+    naive_calls = 5 if quick else 30
+
+    def rhs_naive() -> int:
+        for i in range(naive_calls):
+            f0 + naive_nip_forces(model, base, q[i % batch], qd[i % batch]) - kb * q[i % batch] - db * qd[i % batch]
+        return naive_calls
+
+    out["rhs_naive_evals_per_s"] = _best_rate(rhs_naive, repeats)
+    out["rhs_speedup_over_naive"] = float(out["rhs_evals_per_s"]) / float(out["rhs_naive_evals_per_s"])
+    out["rhs_speedup_over_naive_batch_64"] = float(out["rhs_evals_per_s_batch_64"]) / float(out["rhs_naive_evals_per_s"])
+    return out

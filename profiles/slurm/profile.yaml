@@ -4,8 +4,8 @@
 #
 # (--workflow-profile none: do not also apply the local profiles/default/.)
 # Large sweeps: set `chunks:` in the config (globally or per sweep) so that each linear_chunk job
-# gets ~10^4-10^5 grid points (~3500 points/s per core for the two-roller model); the merge (rule
-# `linear`) holds the whole sweep in memory (~0.5 GB per 10^6 points of a four-dof model).
+# gets ~10^4-10^5 grid points (~4000 points/s per core for the two-roller model); the merge (rule
+# `linear`) holds the whole sweep in memory (~2 GB per 10^6 points of a four-dof model).
 executor: slurm
 jobs: 200
 latency-wait: 60

@@ -42,3 +42,39 @@ sweeps:
          spacing: linear, start: 0.4, stop: 1.6, num: 13}
       - {name: d_scale, keys: [d1x, d1y, d2x, d2y], relative: true, long_name: "bearing damping d/d0", units: "1",
          spacing: log, start: 1.0e-8, stop: 10.0, num: 10}
+  both_driving:
+    axes:
+      - {name: omega1_scale, keys: [omega1], relative: true, long_name: "upper roller frequency ω1/ω1,0", units: "1",
+         spacing: linear, start: 1.6, stop: 1.95, num: 15}
+      - {name: d_scale, keys: [d1x, d1y, d2x, d2y], relative: true, long_name: "bearing damping d/d0", units: "1",
+         spacing: log, start: 1.0e-4, stop: 1.0, num: 9}
+  stick_soft_paper:
+    axes:
+      - {name: omega2_scale, keys: [omega2], relative: true, long_name: "lower roller frequency ω2/ω2,0", units: "1",
+         spacing: linear, start: 0.3, stop: 1.5, num: 13}
+      - {name: kby_scale, keys: [kby], relative: true, long_name: "k_by/k_by0", units: "1",
+         spacing: log, start: 1.0e-3, stop: 1.0, num: 9}
+
+verification:
+  sweep_ends: false
+  periods: 8
+  cases:
+    two-roller:
+      undamped: {d1x: 0.0, d1y: 0.0, d2x: 0.0, d2y: 0.0}
+
+beyond:
+  cases:
+    two_roller_nominal:
+      model: two-roller
+      duration: 0.1
+      amplitude_ratios: [0.001, 0.3, 1.5, 10.0]
+      steps_per_period: 8
+    stick_flutter:
+      model: two-roller-stick
+      parameters: {slip1: 0.02, slip2: 0.02, kby: 5.0e+9, omega2: 96.13}
+      duration: 0.8
+      amplitude_ratios: [0.001, 1.0]
+      steps_per_period: 8
+
+scan:
+  samples: 300

@@ -82,11 +82,36 @@ sweeps:
       - {name: d_scale, keys: [d1x, d1y, d2x, d2y], relative: true, long_name: "bearing damping d/d0", units: "1",
          spacing: log, start: 1.0e-8, stop: 10.0, num: 91}
 
+  both_driving:
+    model: two-roller
+    description: >-
+      Beyond the paper: both rollers drive the paper (slip1 = slip2 = +0.01) and the upper
+      roller's suspension frequency ω1 is tuned through the lower one's (30.6 Hz at ω1/ω1,0 = 1.77);
+      where the two x-modes coincide the circulatory nip coupling makes them flutter at low damping.
+    parameters: {slip1: 0.01}
+    axes:
+      - {name: omega1_scale, keys: [omega1], relative: true, long_name: "upper roller frequency ω1/ω1,0", units: "1",
+         spacing: linear, start: 1.6, stop: 1.95, num: 71}
+      - {name: d_scale, keys: [d1x, d1y, d2x, d2y], relative: true, long_name: "bearing damping d/d0", units: "1",
+         spacing: log, start: 1.0e-4, stop: 1.0, num: 41}
+  stick_soft_paper:
+    model: two-roller-stick
+    description: >-
+      Beyond the paper: the sticking model of Sec. 4 extended to two rollers, both surfaces 2 % faster
+      than the paper (shear accumulates through the nip), soft paper (k_by down to 1e-3 k_by0) and the
+      lower roller's frequency ω2 varied: a flutter region with growth rates of order 10 1/s.
+    parameters: {slip1: 0.02, slip2: 0.02}
+    axes:
+      - {name: omega2_scale, keys: [omega2], relative: true, long_name: "lower roller frequency ω2/ω2,0", units: "1",
+         spacing: linear, start: 0.3, stop: 1.5, num: 49}
+      - {name: kby_scale, keys: [kby], relative: true, long_name: "k_by/k_by0", units: "1",
+         spacing: log, start: 1.0e-3, stop: 1.0, num: 37}
+
 figures:
   figure6: damping
   figure7: damping
   figure8: bedding
-  stability_maps: [damping_bedding, frequency_ratio_damping]
+  stability_maps: [damping_bedding, frequency_ratio_damping, both_driving, stick_soft_paper]
   root_loci: [damping_log, frequency_ratio, friction, slip_upper, stick_shear]
   side_panel_above_hz: 100.0
 
@@ -100,3 +125,45 @@ claims:
 
 # Linear stage: split each sweep's grid into this many jobs (raise it on a cluster, see profiles/slurm).
 chunks: 1
+
+# Nonlinear verification (workflow/rules/simulate.smk): every mode of every model simulated with the full
+# nonlinear forces at the nominal point, at both ends of every one-axis sweep and at the cases below;
+# frequencies and growth rates extracted and compared with the linear eigenvalues.
+verification:
+  sweep_ends: true
+  periods: 12
+  recordings: true
+  cases:
+    single-slip:
+      damped: {dx: 400.0, dy: 400.0}           # Table 1's bearing damping on the single roller
+    single-stick:
+      damped: {dx: 400.0, dy: 400.0}
+    two-roller:
+      both_driving_coalesced: {slip1: 0.01, omega1: 192.265, d1x: 4.0, d1y: 4.0, d2x: 4.0, d2y: 4.0}
+    two-roller-stick:
+      soft_paper_flutter: {slip1: 0.02, slip2: 0.02, kby: 5.0e+9, omega2: 96.13}
+
+# Beyond the linear range: runs at growing initial amplitude (relative to h1 - h0).
+beyond:
+  cases:
+    two_roller_nominal:
+      model: two-roller
+      description: Table 1, nominal regime (stable)
+      duration: 1.0
+      amplitude_ratios: [0.001, 0.1, 0.3, 1.0, 3.0, 10.0, 30.0]
+    stick_flutter:
+      model: two-roller-stick
+      description: the flutter case of the stick_soft_paper map (σ ≈ +9.8 1/s at 16.3 Hz)
+      parameters: {slip1: 0.02, slip2: 0.02, kby: 5.0e+9, omega2: 96.13}
+      duration: 1.5
+      amplitude_ratios: [0.001, 0.1, 1.0]
+
+# Random stability scans with zero bearing damping (calstudy.scan).
+scan:
+  models: [two-roller, two-roller-stick]
+  samples: 3000
+  seed: 0
+
+# Coupling contributions and parameter elasticities (calstudy.mechanism) at each model's base point.
+mechanism:
+  models: [two-roller, two-roller-stick]

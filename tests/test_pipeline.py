@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import base64
 import json
-import shutil
+import os
 import subprocess
 import sys
 from html.parser import HTMLParser
@@ -318,24 +318,82 @@ def test_chunked_sweep_dry_run_with_the_slurm_profile(tmp_path):
     assert "slurm_partition=compute" in out and "mem_mb=4000" in out  # the profile's per-rule resources
 
 
-def test_a_later_stage_adds_a_report_section_through_report_extra_inputs(run, tmp_path):
-    """The hook for the verification stage: a Snakefile that includes the workflow adds an input."""
-    work = tmp_path / "work"
-    shutil.copytree(run, work, symlinks=True)
-    wrapper = tmp_path / "Snakefile"
-    wrapper.write_text(
-        f'include: "{REPO / "Snakefile"}"\n\n\n'
-        'REPORT_EXTRA_INPUTS["verification"] = "reports/verification.csv"\n\n\n'
-        "rule fake_verification:\n"
-        '    output:\n        "reports/verification.csv",\n'
-        '    log:\n        "logs/fake_verification.log",\n'
-        "    shell:\n        \"printf 'model,case,growth_rate_linear\\\\ntwo-roller,nominal,-0.0124\\\\n' > {output}\"\n"
+CONTRACT_COLUMNS = (
+    "model",
+    "case",
+    "mode",
+    "frequency_linear_hz",
+    "frequency_nonlinear_hz",
+    "growth_rate_linear",
+    "growth_rate_nonlinear",
+    "growth_rate_uncertainty",
+)
+
+
+def _csv_rows(path: Path) -> list[dict[str, str]]:
+    import csv
+
+    with path.open() as fh:
+        return list(csv.DictReader(fh))
+
+
+def test_verification_csv_contract_and_nonlinear_agrees_with_calstudy_eig(run):
+    """reports/verification.csv: the contract's columns; every model's nominal rows, whose nonlinear
+    frequencies and growth rates agree with `calstudy eig` (an independent process) within the targets."""
+    rows = _csv_rows(run / "reports" / "verification.csv")
+    assert rows and set(CONTRACT_COLUMNS) <= set(rows[0])
+    config = expected_config()
+    for model in config["verification"]["models"]:
+        nominal = [r for r in rows if r["model"] == model and r["case"] == "nominal"]
+        assert nominal, model
+        eig = _eig_json(model, config["models"].get(model, {}))
+        for r in nominal:
+            ref = eig[int(r["mode"])]
+            f_nl, s_nl = float(r["frequency_nonlinear_hz"]), float(r["growth_rate_nonlinear"])
+            assert abs(f_nl - ref["frequency_hz"]) <= 1e-4 * ref["frequency_hz"], (model, r)
+            if abs(ref["growth_rate"]) > 1e-8 * 2 * np.pi * ref["frequency_hz"]:
+                assert abs(s_nl - ref["growth_rate"]) <= 5e-3 * abs(ref["growth_rate"]), (model, r)
+            else:  # zero to round-off (undamped single-roller models): judged against the uncertainty
+                assert abs(s_nl - ref["growth_rate"]) <= 3 * float(r["growth_rate_uncertainty"]) + 1e-9, (model, r)
+
+
+def _eig_json(model: str, overrides: dict) -> list[dict]:
+    args = [sys.executable, "-m", "calstudy", "eig", model, "--format", "json"]
+    for key, value in overrides.items():
+        args += ["--set", f"{key}={value!r}"]
+    out = subprocess.run(args, capture_output=True, text=True, check=True)
+    return json.loads(out.stdout)["eigenvalues"]
+
+
+def test_every_recording_verifies_and_one_matches_its_trajectory(run):
+    """One .rrd per simulation, `rerun rrd verify` passes on all of them, and a recording's values are its NetCDF's."""
+    from rerun.chunk import RrdReader
+
+    rrds = sorted((run / "results" / "trajectories").rglob("*.rrd"))
+    ncs = sorted((run / "results" / "trajectories").rglob("*.nc"))
+    assert len(rrds) == len(ncs) > 0
+    rerun = Path(sys.executable).with_name("rerun")
+    proc = subprocess.run(
+        [str(rerun), "rrd", "verify", *map(str, rrds)], capture_output=True, text=True, env={**os.environ, "CI": "1"}
     )
-    proc = snakemake(work, "--configfile", str(CI), "-j2", "reports", snakefile=wrapper)
-    assert proc.returncode == 0, proc.stderr[-3000:]
-    ran = job_counts(proc.stdout + proc.stderr)
-    assert set(ran) == {"fake_verification", "report_html", "reports", "total"}, ran  # nothing else was redone
-    html = (work / "reports" / "index.html").read_text()
-    section = html[html.index('<section id="verification">') :]
-    assert "<th>growth_rate_linear</th>" in section and '<td class="num">-0.0124</td>' in section
-    assert html.index('id="verification"') < html.index('id="errata"')
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    path = next(p for p in rrds if "two-roller__nominal__mode2__reference" in p.name)
+    traj = read_dataset(path.with_suffix(".nc"))
+    q = {}
+    for chunk in RrdReader(path).store().stream():
+        entity = str(chunk.entity_path).lstrip("/")
+        batch = chunk.to_record_batch()
+        if entity == "q" and "sim_time" in batch.schema.names:
+            times = batch.column("sim_time").cast("int64").to_pylist()
+            values = batch.column("Scalars:scalars").to_pylist()
+            q.update(zip(times, values, strict=True))
+    t_ns = np.round(traj["time"].values * 1e9).astype(np.int64)
+    got = np.array([q[t] for t in t_ns])
+    np.testing.assert_array_equal(got, traj["q"].transpose("time", "dof").values)
+
+
+def test_report_has_the_nonlinear_sections(run, report):
+    html = (run / "reports" / "index.html").read_text()
+    for section in ("nonlinear_verification", "verification_figure", "verification_table", "mechanism", "random_stability_scan"):
+        assert f'<section id="{section}">' in html, section
+    assert html.index('id="nonlinear_verification"') < html.index('id="errata"')

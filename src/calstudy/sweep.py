@@ -340,15 +340,17 @@ def mode_label(frequency_hz: float, shape: np.ndarray, dofs: Sequence[str]) -> s
 
 
 def _reference_index(spec: SweepSpec) -> tuple[int, ...]:
-    """Grid index nearest the base point (axis value 1 for relative axes, else the middle)."""
+    """Grid index nearest the base point: axis value 1 for relative axes, the base value of
+    the axis's first key for absolute ones (the middle of the axis if the base lies outside)."""
+    base = get_model(spec.model).parameters(spec.base)
     idx = []
     for a in spec.axes:
-        if a.relative:
-            idx.append(
-                int(np.argmin(np.abs(np.log(np.maximum(a.values, 1e-300)))))
-                if np.all(a.values > 0)
-                else int(np.argmin(np.abs(a.values - 1)))
-            )
+        target = 1.0 if a.relative else float(base[a.keys[0]])
+        if a.values.min() <= target <= a.values.max():
+            if a.spacing == "log" and target > 0:
+                idx.append(int(np.argmin(np.abs(np.log(a.values / target)))))
+            else:
+                idx.append(int(np.argmin(np.abs(a.values - target))))
         else:
             idx.append(len(a.values) // 2)
     return tuple(idx)

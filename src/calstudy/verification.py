@@ -194,14 +194,25 @@ def _oscillatory(eig: Eigenanalysis, mode: int) -> bool:
 
 
 def _runs(
-    model: NipModel, case: str, p: Parameters, eig: Eigenanalysis, modes: Sequence[int], amplitude: float, steps_per_period: float
+    model: NipModel,
+    case: str,
+    p: Parameters,
+    eig: Eigenanalysis,
+    modes: Sequence[int],
+    amplitude: float,
+    steps_per_period: float,
+    n_steps: int,
 ) -> list[Run]:
     runs = []
     for j in modes:
         h = modal_time_step(eig, j, steps_per_period, STABILITY_THETA)
-        runs.append(modal_run(model, p, eig, j, amplitude, case=case, time_step=h, variant="reference"))
-        runs.append(modal_run(model, p, eig, j, 0.5 * amplitude, case=case, time_step=h, variant="half-amplitude"))
-        runs.append(modal_run(model, p, eig, j, amplitude, case=case, time_step=0.5 * h, variant="half-step"))
+        # A growing mode starts smaller, so that it ends the run at the linear amplitude A
+        # instead of growing out of the linear range (e.g. σ ≈ 10 1/s: e^7 over 12 periods).
+        sigma = float(eig.eigenvalues[j].real)
+        a = amplitude * min(1.0, math.exp(-sigma * n_steps * h))
+        runs.append(modal_run(model, p, eig, j, a, case=case, time_step=h, variant="reference"))
+        runs.append(modal_run(model, p, eig, j, 0.5 * a, case=case, time_step=h, variant="half-amplitude"))
+        runs.append(modal_run(model, p, eig, j, a, case=case, time_step=0.5 * h, variant="half-step"))
     return runs
 
 
@@ -247,6 +258,7 @@ def verify(
     runs: list[Run] = []
     eigs: dict[str, Eigenanalysis] = {}
     skipped: list[str] = []
+    planned: list[tuple[str, Parameters, list[int]]] = []
     for case, given in cases.items():
         p = given if isinstance(given, Parameters) else model.parameters(dict(given))
         if p.shape:
@@ -259,13 +271,19 @@ def verify(
                 raise ValueError(f"mode = {j} is not allowed: mode must be in 0..{n - 1} for {model.name}")
         ok = [j for j in wanted if _oscillatory(eig, j)]
         skipped += [f"{case}:{j}" for j in wanted if j not in ok]
-        amplitude = amplitude_ratio * float(p.h1 - p.h0)
-        runs += _runs(model, case, p, eig, ok, amplitude, steps_per_period)
+        planned.append((case, p, ok))
     # steps so that every reference run covers `periods` whole periods (+1 sample of margin)
     per_period = [
-        2.0 * math.pi / abs(eigs[r.case].eigenvalues[r.mode].imag) / r.time_step for r in runs if r.variant == "reference"
+        2.0 * math.pi / abs(eigs[case].eigenvalues[j].imag) / modal_time_step(eigs[case], j, steps_per_period, STABILITY_THETA)
+        for case, _, ok in planned
+        for j in ok
     ]
+    if not per_period:
+        raise ValueError(f"no oscillating mode to verify for {model.name} (skipped: {', '.join(skipped)})")
     n_steps = math.ceil(periods * max(per_period) * (1.0 + 1e-6)) + 1
+    for case, p, ok in planned:
+        amplitude = amplitude_ratio * float(p.h1 - p.h0)
+        runs += _runs(model, case, p, eigs[case], ok, amplitude, steps_per_period, n_steps)
     log.info("%s: verifying %d case(s), %d run(s), %d steps each", model.name, len(cases), len(runs), n_steps)
     trajectories = simulate(model, runs, n_steps, label=f"verification {model.name}")
     fits = []

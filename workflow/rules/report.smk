@@ -13,7 +13,7 @@ rule report_html:
         config_sha256=CONFIG_SHA256,
         cli_configfiles=CLI_CONFIGFILES,
         configfiles=CONFIGFILES,
-        extra=lambda wildcards: sorted(REPORT_EXTRA_INPUTS),
+        extra=lambda wildcards: list(REPORT_EXTRA_INPUTS),  # insertion order = section order
     log:
         "logs/report/index.log",
     benchmark:

@@ -92,9 +92,89 @@ properties:
     maximum: 100000
     default: 1
   verification:
-    description: Nonlinear verification stage (workflow/rules/simulate.smk); its own keys are checked there.
+    description: Nonlinear verification stage (workflow/rules/simulate.smk).
     type: object
-    additionalProperties: true
+    additionalProperties: false
+    default: {}
+    properties:
+      sweep_ends:
+        description: Verify both ends of every one-axis sweep of each model (besides the nominal point and the cases).
+        type: boolean
+        default: true
+      cases:
+        description: Further parameter points per model (name -> overrides of models.<model>).
+        type: object
+        propertyNames: {$ref: "#/$defs/model"}
+        additionalProperties:
+          type: object
+          propertyNames: {$ref: "#/$defs/identifier"}
+          additionalProperties: {$ref: "#/$defs/overrides"}
+        default: {}
+      models:
+        description: Models to verify.
+        type: array
+        items: {$ref: "#/$defs/model"}
+        default: [single-slip, two-roller, single-stick, two-roller-stick]
+      periods:
+        description: Whole periods of the excited mode in every reference run.
+        type: integer
+        minimum: 4
+        maximum: 10000
+        default: 12
+      recordings:
+        description: Write a Rerun recording (.rrd) and a NetCDF trajectory per simulation.
+        type: boolean
+        default: true
+  beyond:
+    description: Runs at growing amplitude (what the nonlinear system does past the linear range).
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      cases:
+        description: Name -> {model, parameters, duration, amplitude_ratios}.
+        type: object
+        propertyNames: {$ref: "#/$defs/identifier"}
+        default:
+          two_roller_nominal: {model: two-roller}
+        additionalProperties:
+          type: object
+          additionalProperties: false
+          required: [model]
+          properties:
+            model: {$ref: "#/$defs/model"}
+            description: {type: string}
+            parameters: {$ref: "#/$defs/overrides", default: {}}
+            duration: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 1.0}
+            amplitude_ratios:
+              description: Initial amplitudes relative to h1 - h0, increasing.
+              type: array
+              minItems: 1
+              items: {type: number, exclusiveMinimum: 0}
+              default: [0.001, 0.1, 0.3, 1.0, 3.0, 10.0, 30.0]
+            steps_per_period: {type: number, minimum: 4, maximum: 1000, default: 20}
+  scan:
+    description: Random stability scans with zero bearing damping (calstudy.scan).
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      models:
+        type: array
+        items: {$ref: "#/$defs/model"}
+        default: [two-roller, two-roller-stick]
+      samples: {type: integer, minimum: 1, maximum: 10000000, default: 3000}
+      seed: {type: integer, minimum: 0, default: 0}
+  mechanism:
+    description: Coupling contributions and parameter elasticities at each model's base point.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      models:
+        type: array
+        items: {$ref: "#/$defs/model"}
+        default: [two-roller, two-roller-stick]
 $defs:
   identifier:
     type: string

@@ -1,0 +1,395 @@
+"""calstudy.summaries: the texts name the right rows, counts, events and parameters (hand-built datasets)."""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import json
+import re
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from calstudy import summaries
+from calstudy.report import markdown_to_html
+from calstudy.verification import COLUMNS
+
+# -- helpers ------------------------------------------------------------------------------------
+
+
+def table(rows: list[dict], **attrs) -> xr.Dataset:
+    """A verification table with every column; unspecified entries passing and consistent."""
+    defaults = {"model": "two-roller", "case": "nominal", "mode": 0, "frequency_linear_hz": 30.0, "growth_rate_linear": -0.01}
+    flags = ("growth_rate_judged_absolutely", "frequency_pass", "growth_rate_pass", "uncertainty_pass")
+    flags += ("step_converged", "amplitude_linear")
+    full = []
+    for r in rows:
+        row = {k: 0.0 for k in COLUMNS} | {k: 1 for k in flags} | {"growth_rate_judged_absolutely": 0} | defaults | r
+        if "growth_rate_nonlinear" not in r:
+            row["growth_rate_nonlinear"] = row["growth_rate_linear"]
+        s_lin, s_nl = row["growth_rate_linear"], row["growth_rate_nonlinear"]
+        absolute = bool(row["growth_rate_judged_absolutely"])
+        row["growth_rate_relative_difference"] = np.nan if absolute else (s_nl - s_lin) / abs(s_lin)
+        row["growth_rate_relative_uncertainty"] = np.nan if absolute else row["growth_rate_uncertainty"] / abs(s_lin)
+        full.append(row)
+    data = {}
+    for key in COLUMNS:
+        values = [r[key] for r in full]
+        dtype = str if key in ("model", "case") else int if key in ("mode", "periods") or key in flags else float
+        data[key] = ("row", np.array(values, dtype=dtype))
+    base = {"growth_rate_tolerance": 5e-3, "frequency_tolerance": 1e-4, "integrator": "DOP853 test integrator"}
+    return xr.Dataset(data, coords={"row": np.zeros(len(full), int)}, attrs=base | attrs)
+
+
+def md_tables(md: str) -> list[list[list[str]]]:
+    """Every pipe table of ``md`` as rows of cells (header first, separator dropped)."""
+    out, block = [], []
+    for line in [*md.splitlines(), ""]:
+        if line.startswith("|"):
+            block.append([c.strip() for c in line.strip().strip("|").split("|")])
+        elif block:
+            out.append([block[0], *block[2:]])
+            block = []
+    return out
+
+
+def check_tables(md: str) -> None:
+    """Every table row has as many cells as its header (no stray '|' in a cell), and renders as a table."""
+    tables = md_tables(md)
+    for t in tables:
+        assert all(len(row) == len(t[0]) for row in t), t
+    assert markdown_to_html(md).count("<table>") == len(tables)
+
+
+def row_of(md: str, first_cell: str) -> list[str]:
+    for t in md_tables(md):
+        for row in t[1:]:
+            if row[0].startswith(first_cell):
+                return row
+    raise AssertionError(f"no table row starting with {first_cell!r}")
+
+
+# -- verification -------------------------------------------------------------------------------
+
+
+def test_verification_summary_counts_and_names_the_worst_rows():
+    t = table(
+        [
+            {"model": "single-slip", "case": "damped", "mode": 0, "growth_rate_nonlinear": -0.01 * (1 + 1e-6)},
+            {"model": "two-roller", "case": "nominal", "mode": 3, "growth_rate_nonlinear": -0.01 * (1 - 2e-4)},
+            {
+                "model": "two-roller",
+                "case": "stiff",
+                "mode": 1,
+                "frequency_relative_difference": 7e-6,
+                "growth_rate_uncertainty": 3e-6,
+            },
+            {"case": "d0", "mode": 2, "growth_rate_linear": 0.0, "growth_rate_nonlinear": 2e-11, "growth_rate_uncertainty": 1e-11}
+            | {"growth_rate_judged_absolutely": 1},
+        ]
+    )
+    md = summaries.verification_summary(t)
+    check_tables(md)
+    assert "**4 rows**" in md and "`single-slip` 1, `two-roller` 3" in md
+    assert "**All 4 rows meet every criterion.**" in md
+    assert "- **frequency** (`frequency_pass`" in md and ": 4 of 4 rows" in md
+    sigma = row_of(md, "growth rate: largest relative difference")
+    assert sigma[1] == "0.0002" and sigma[3:6] == ["two-roller", "nominal", "3"]
+    freq = row_of(md, "frequency: largest relative difference")
+    assert freq[1] == "7e-06" and freq[4:6] == ["stiff", "1"]
+    unc = row_of(md, "uncertainty: largest")
+    assert unc[1] == "0.0003" and unc[4:6] == ["stiff", "1"]
+    # the absolute row is judged against 3 u: |2e-11| / 3e-11
+    absolute = row_of(md, "rows judged absolutely")
+    assert absolute[1] == "0.667" and absolute[4:6] == ["d0", "2"]
+    assert "1 rows whose σ_lin is zero to working precision" in md
+    assert "- **integrator**: DOP853 test integrator" in md
+    assert "- **step halving**: not recorded" in md  # attribute absent (dropped on concatenation)
+    assert "## Rows failing a criterion\n\nNone." in md
+
+
+def test_verification_summary_flags_failing_rows_with_their_reasons():
+    t = table(
+        [
+            {"model": "two-roller", "case": "nominal", "mode": 0},
+            {
+                "model": "two-roller-stick",
+                "case": "d0",
+                "mode": 1,
+                "frequency_linear_hz": 27.42,
+                "growth_rate_linear": -0.02,
+                "growth_rate_nonlinear": -0.0202,
+                "growth_rate_pass": 0,
+                "amplitude_linear": 0,
+                "growth_rate_amplitude_change": 6e-10,
+                "growth_rate_fit_uncertainty": 1.2e-10,
+                "growth_rate_half_amplitude_uncertainty": 1.6e-10,
+            },
+        ]
+    )
+    md = summaries.verification_summary(t)
+    check_tables(md)
+    assert "**1 of 2 rows meet every criterion.**" in md
+    assert re.search(r"\*\*growth rate\*\* \(`growth_rate_pass`.*\): 1 of 2 rows", md)
+    assert re.search(r"\*\*amplitude linearity\*\* \(`amplitude_linear`.*\): 1 of 2 rows", md)
+    failing = [ln for ln in md.splitlines() if ln.startswith("- `")]
+    assert len(failing) == 1
+    line = failing[0]
+    assert line.startswith("- `two-roller-stick`, point `d0`, mode 1 (27.42 Hz)")
+    assert "**growth rate**: σ_nl − σ_lin = -0.0002 1/s, 1 % of |σ_lin|" in line
+    # bound = 3 sqrt(1.2² + 1.6²) 1e-10 = 6e-10 ... change 6e-10 is exactly 1 times it
+    assert "**amplitude linearity**: halving the initial amplitude changed σ by 6e-10 1/s, 1 times the bound" in line
+    assert summaries.failed_criteria(t, 1) == ["growth rate", "amplitude linearity"]
+    assert summaries.failed_criteria(t, 0) == []
+
+
+def test_verification_summary_on_concatenated_tables_addresses_rows_by_position():
+    a = table([{"model": "single-slip", "mode": 0}, {"model": "single-slip", "mode": 1}])
+    b = table([{"model": "two-roller", "mode": 0, "frequency_pass": 0, "frequency_relative_difference": 2e-4}])
+    md = summaries.verification_summary(xr.concat([a, b], "row"))
+    assert "**3 rows**" in md
+    assert "relative frequency difference 0.0002, tolerance ±0.0001" in md
+    assert "- `two-roller`, point `nominal`, mode 0" in md
+
+
+# -- beyond --------------------------------------------------------------------------------------
+
+
+def beyond(slips: bool = True, step_checks: bool = True) -> xr.Dataset:
+    """One mode (2, 30 Hz, σ = -0.5), two amplitudes; the larger lifts off at 0.2 s, sticks (lower nip) at 0.4 s."""
+    gap = 1.3e-4
+    ratios = np.array([1e-3, 10.0])
+    t = np.array([0.1, 0.3, 0.5, 0.7])
+    env = np.zeros((1, 2, 4, 2))
+    env[0, 0] = np.outer(1.3e-7 * np.exp(-0.5 * t), [1.0, 0.5])
+    env[0, 1] = [[1e-3, 2e-4], [8e-4, 1e-4], [7e-4, 1e-4], [np.nan, np.nan]]
+    wt = np.array([[t, [0.1, 0.3, 0.5, np.nan]]])
+    stick = np.full((1, 2, 2), np.nan)
+    if slips:
+        stick[0, 1, 1] = 0.4
+    data = {
+        "envelope": (("mode", "amplitude", "window", "dof"), env),
+        "window_time": (("mode", "amplitude", "window"), wt),
+        "modal_amplitude": (("mode", "amplitude", "window"), np.array([[np.exp(-0.5 * t), [0.9, 0.6, 0.5, np.nan]]])),
+        "contact_fraction": (("mode", "amplitude", "window"), np.array([[[1, 1, 1, 1], [1, 0.4, 0.3, np.nan]]], float)),
+        "first_stick_time": (("mode", "amplitude", "roller"), stick),
+        "first_lift_off_time": (("mode", "amplitude"), np.array([[np.nan, 0.2]])),
+        "contact_fraction_total": (("mode", "amplitude"), np.array([[1.0, 0.55]])),
+        "late_growth_rate": (("mode", "amplitude"), np.array([[-0.49, np.nan]])),
+        "late_growth_rate_se": (("mode", "amplitude"), np.array([[0.01, np.nan]])),
+        "duration": (("mode", "amplitude"), np.array([[0.8, 0.6]])),
+        "envelope_ratio": (("mode", "amplitude"), np.array([[0.74, 0.7]])),
+        "growth_rate_fit": (("mode", "amplitude"), np.array([[-0.5001, np.nan]])),
+        "growth_rate_fit_uncertainty": (("mode", "amplitude"), np.array([[1e-4, np.nan]])),
+        "envelope_step_change": (("mode", "amplitude"), np.array([[np.nan, 0.012 if step_checks else np.nan]])),
+        "motion": (("mode", "amplitude"), np.array([["linear: decays at the linear rate", "drops to 70 %, test words"]])),
+        "growth_rate_linear": (("mode",), np.array([-0.5])),
+        "frequency_linear_hz": (("mode",), np.array([30.0])),
+        "threshold_lift_off": (("mode",), np.array([0.71 * gap])),
+        "threshold_stick_upper": (("mode",), np.array([np.inf if slips else np.nan])),
+        "threshold_stick_lower": (("mode",), np.array([5.3 * gap if slips else np.nan])),
+    }
+    coords = {
+        "mode": [2],
+        "amplitude": ratios * gap,
+        "amplitude_ratio": ("amplitude", ratios),
+        "window": np.arange(4),
+        "dof": ["x", "y"],
+        "roller": ["upper", "lower"],
+    }
+    attrs = {
+        "model": "two-roller" if slips else "two-roller-stick",
+        "case": "nominal",
+        "lift_off_compression": gap,
+        "slip_speeds": json.dumps({"upper": 0.1333, "lower": 0.1333} if slips else {}),
+        "time_step": 2.7e-4,
+        "time_step_impacting": 6.75e-5,
+        "duration": 0.8,
+        "integrator": "DOP853 test",
+        "classification": "test classification words",
+    }
+    return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+def test_beyond_summary_reports_events_thresholds_and_the_step_check():
+    md = summaries.beyond_summary(beyond())
+    check_tables(md)
+    assert "## Mode 2: 30 Hz, σ_lin = -0.5 1/s (the linear model decays)" in md
+    assert "lift-off 0.71 (h1 − h0)" in md and "sticking point in the lower nip 5.3 (h1 − h0)" in md
+    assert "sticking point in the upper nip never (the mode has no such motion)" in md
+    small, large = row_of(md, "0.001"), row_of(md, "10")
+    header = md_tables(md)[0][0]
+    col = {name: i for i, name in enumerate(header)}
+    assert large[col["first sticking point, lower nip [s]"]] == "0.4"
+    assert large[col["first sticking point, upper nip [s]"]] == "never"
+    assert large[col["first lift-off [s]"]] == "0.2" and small[col["first lift-off [s]"]] == "never"
+    assert large[col["time in contact"]] == "55 %" and small[col["time in contact"]] == "100 %"
+    assert large[col["envelope last/first window"]] == "0.7"
+    # linear model over the windows actually present: exp(-0.5 (0.7 - 0.1)) and exp(-0.5 (0.5 - 0.1))
+    assert small[col["linear model exp(σ Δt)"]] == f"{np.exp(-0.3):.3g}"
+    assert large[col["linear model exp(σ Δt)"]] == f"{np.exp(-0.2):.3g}"
+    assert large[col["late envelope rate [1/s]"]] == "— (run too short)"
+    assert "- A0 = 10 (h1 − h0): drops to 70 %, test words" in md
+    assert "σ = -0.5001 ± 0.0001 1/s against σ_lin = -0.5 1/s: difference -0.0001 1/s (-0.0002 relative)" in md
+    assert "- mode 2, A0 = 10 (h1 − h0): 0.012" in md
+    assert "Largest change: 1.2 % (mode 2, A0 = 10 (h1 − h0)); 1 of 2 runs were checked." in md
+    assert "upper 0.133 m/s, lower 0.133 m/s" in md
+
+
+def test_beyond_summary_without_slip_or_step_checks_says_so():
+    md = summaries.beyond_summary(beyond(slips=False, step_checks=False))
+    check_tables(md)
+    assert "no sticking-point events" in md
+    assert "first sticking point" not in md and "sticking point in the" not in md
+    assert "No run was repeated with half the time step" in md
+
+
+# -- scans ----------------------------------------------------------------------------------------
+
+
+def scan(model: str, flutter, divergence, marginal, slip1, slip2, seed: int = 7) -> xr.Dataset:
+    n = len(flutter)
+    data = {
+        "omega1": ("sample", np.linspace(100.0, 200.0, n), {"units": "rad/s"}),
+        "omega2": ("sample", np.full(n, 100.0), {"units": "rad/s"}),
+        "kby": ("sample", np.logspace(9, 12, n), {"units": "N/m^2"}),
+        "slip1": ("sample", np.asarray(slip1, float), {"units": "1"}),
+        "slip2": ("sample", np.asarray(slip2, float), {"units": "1"}),
+        "max_growth_rate": ("sample", np.linspace(-1.0, 2.5, n), {"units": "1/s"}),
+        "flutter": ("sample", np.asarray(flutter, np.int8)),
+        "divergence": ("sample", np.asarray(divergence, np.int8)),
+        "marginal": ("sample", np.asarray(marginal, np.int8)),
+    }
+    box = {"omega1": [31.4, 377.0, False], "kby": [8.5e8, 8.5e12, True], "slip1": [1e-3, 0.1, True]}
+    return xr.Dataset(data, attrs={"model": model, "seed": seed, "box": json.dumps(box)})
+
+
+def test_scan_summary_counts_classes_and_slip_signs():
+    a = scan(
+        "two-roller",
+        flutter=[1, 1, 0, 0, 0, 1],
+        divergence=[0, 1, 0, 1, 0, 0],
+        marginal=[0, 0, 1, 0, 0, 0],
+        slip1=[0.01, -0.02, 0.01, 0.01, -0.01, 0.03],
+        slip2=[0.02, -0.01, -0.01, -0.02, 0.01, 0.01],
+    )
+    md = summaries.scan_summary([a])
+    check_tables(md)
+    counts = row_of(md, "two-roller")
+    header = md_tables(md)[0][0]
+    assert dict(zip(header, counts, strict=True)) == {
+        "model": "two-roller",
+        "samples": "6",
+        "seed": "7",
+        "stable": "1",
+        "marginal": "1",
+        "divergence": "1",
+        "flutter": "2",
+        "flutter and divergence": "1",
+        "largest σ [1/s]": "2.5",
+    }
+    signs = {tuple(r[1:]) for t in md_tables(md) if t[0][1] == "slip signs" for r in t[1:]}
+    assert signs == {
+        ("same: both > 0", "2", "2", "0"),
+        ("same: both < 0", "1", "1", "1"),
+        ("opposite: slip1 > 0 > slip2", "2", "0", "1"),
+        ("opposite: slip1 < 0 < slip2", "1", "0", "0"),
+    }
+    assert "flutter in 3 of 3 samples with slips of the same sign and in 0 of 3 with opposite signs" in md
+    assert "| kby [N/m^2] | 8.5e+08 | 8.5e+12 | log-uniform |" in md
+    assert "| slip1 [1] | 0.001 | 0.1 | log-uniform, random sign |" in md
+    assert "random_stability_scan('two-roller', samples=6, seed=7)" in md and "prints `3 2`" in md
+
+
+def test_scan_summary_command_reproduces_a_real_scan():
+    from calstudy.scan import random_stability_scan
+
+    ds = random_stability_scan("two-roller-stick", samples=40, seed=3)
+    md = summaries.scan_summary([ds])
+    check_tables(md)
+    cmd = re.search(r'`python -c "(.+?)"` prints `(\d+) (\d+)`', md)
+    assert cmd is not None
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        exec(cmd.group(1), {})
+    assert out.getvalue().split() == [cmd.group(2), cmd.group(3)]
+    assert int(cmd.group(2)) == int(ds["flutter"].sum())
+
+
+def test_scan_classes_are_exclusive_and_match_the_flags():
+    ds = scan("m", [1, 1, 0, 0, 0], [0, 1, 1, 0, 0], [0, 0, 0, 1, 0], [0.1] * 5, [0.1] * 5)
+    assert list(summaries.scan_classes(ds)) == ["flutter", "flutter and divergence", "divergence", "marginal", "stable"]
+    with pytest.raises(ValueError, match="at least one"):
+        summaries.scan_summary([])
+
+
+# -- mechanism -------------------------------------------------------------------------------------
+
+
+def mechanism(freqs=(20.0, 35.0), sigma=(-0.1, 0.3)) -> tuple[xr.Dataset, xr.Dataset]:
+    dofs = ["x", "y"]
+    stiff = np.array([[1e8, 5e9], [2e5, 3e8]])
+    damp = np.array([[400.0, 0.0], [0.0, 400.0]])
+    c_s = np.zeros((2, 2, 2))
+    c_d = np.zeros((2, 2, 2))
+    c_s[0] = [[0.01, -0.002], [0.0, 0.0]]
+    c_d[0] = [[-0.05, 0.0], [0.0, -0.001]]
+    c_s[1] = [[0.0, 0.4], [-0.02, 0.0]]
+    c_d[1] = [[-0.03, 0.0], [0.0, -0.1]]
+    contrib = xr.Dataset(
+        {
+            "growth_rate": ("mode", np.asarray(sigma)),
+            "frequency": ("mode", np.asarray(freqs)),
+            "stiffness": (("dof", "dof_col"), stiff),
+            "damping": (("dof", "dof_col"), damp),
+            "stiffness_contribution_real": (("mode", "dof", "dof_col"), c_s),
+            "damping_contribution_real": (("mode", "dof", "dof_col"), c_d),
+        },
+        coords={"mode": [0, 1], "dof": dofs, "dof_col": dofs},
+        attrs={"model": "toy"},
+    )
+    params = ["m1", "omega1", "kby", "d1x"]
+    elast = np.array([[0.02, -0.5], [np.nan, np.nan], [-0.01, 0.9], [-0.05, 0.0]])
+    sens = xr.Dataset(
+        {
+            "growth_rate": ("mode", np.asarray(sigma)),
+            "frequency": ("mode", np.asarray(freqs)),
+            "growth_rate_elasticity": (("parameter", "mode"), elast),
+            "parameter_unit": ("parameter", np.array(["kg", "rad/s", "N/m^2", "N s/m"], dtype=object)),
+        },
+        coords={"parameter": params, "mode": [0, 1]},
+        attrs={"model": "toy", "parameters": json.dumps({"m1": 6447.0, "omega1": 108.7, "kby": 8.5e11, "d1x": 400.0})},
+    )
+    return contrib, sens
+
+
+def test_mechanism_summary_ranks_entries_and_parameters_with_their_direction():
+    md = summaries.mechanism_summary(*mechanism())
+    check_tables(md)
+    assert md.startswith("## Mechanism: toy")
+    assert "### Mode 0: 20 Hz, σ = -0.1 1/s (decaying)" in md and "### Mode 1: 35 Hz, σ = 0.3 1/s (growing)" in md
+    entries = [t for t in md_tables(md) if t[0][1] == "entry"]
+    params = [t for t in md_tables(md) if t[0][1] == "parameter"]
+    assert [r[1] for r in entries[0][1:]] == ["D[x, x]", "K+N[x, x]", "K+N[x, y]"]
+    assert entries[0][1][4:] == ["-0.05", "lowers σ (stabilising)"]
+    assert entries[0][3][3] == "2e+05 N/m"  # the transposed entry of an off-diagonal stiffness term
+    assert [r[1] for r in entries[1][1:]] == ["K+N[x, y]", "D[y, y]", "D[x, x]"]
+    assert entries[1][1][4:] == ["+0.4", "raises σ (destabilising)"]
+    # omega1 (NaN) is skipped, not ranked
+    assert [r[1] for r in params[0][1:]] == ["`d1x`", "`m1`", "`kby`"]
+    assert params[0][1][2:] == ["400 N s/m", "-0.05", "stabilises (σ falls)"]
+    assert params[0][2][4] == "destabilises (σ rises)"
+    assert [r[1] for r in params[1][1:]] == ["`kby`", "`m1`", "`d1x`"]
+    assert params[1][3][4] == "no first-order effect"
+    assert "Not perturbed: `omega1`" in md
+    assert "within 0.1 % of each other" not in md
+
+
+def test_mechanism_summary_flags_nearly_coinciding_modes_and_refuses_mismatched_points():
+    md = summaries.mechanism_summary(*mechanism(freqs=(16.2522, 16.2541), sigma=(-9.85, 9.81)))
+    assert "Modes 0 and 1 have frequencies within 0.1 % of each other" in md
+    contrib, _ = mechanism()
+    _, other = mechanism(sigma=(-0.1, 0.31))
+    with pytest.raises(ValueError, match="not of the same parameter point"):
+        summaries.mechanism_summary(contrib, other)

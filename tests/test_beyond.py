@@ -131,7 +131,8 @@ def test_lift_off_threshold_estimate() -> None:
 def test_classify_motion() -> None:
     assert classify_motion(0.99, 0.99, (-0.0124, 1e-4), -0.0124, False, False) == "linear: decays at the linear rate"
     words = classify_motion(0.5, 0.99, (-0.0124, 1e-4), -0.0124, True, False)
-    assert words.startswith("drops to 50 %") and "then decays at the linear rate" in words and "sticking point" in words
+    assert words.startswith("falls short of the linear prediction (size ×0.5 ")
+    assert "then decays at the linear rate" in words and "sticking point" in words
     assert "constant size" in classify_motion(1.0, 0.5, (0.0, 1e-3), -1.0, False, True)
     assert classify_motion(3.0, 1.0, (2.0, 0.01), 0.5, False, False).endswith("then grows")
     assert "not told apart" in classify_motion(1.0, 0.99, (0.0, 1.0), -0.0124, False, True)

@@ -158,8 +158,11 @@ def classify_motion(
     than ``1/|σ|`` a slow decay cannot be told from a constant size; the words
     say only what is resolved.
 
-    >>> classify_motion(0.5, 0.99, (-0.0124, 0.001), -0.0124, True, False)
-    'drops to 50 % of its initial size, then decays at the linear rate; a sticking point entered a nip'
+    >>> words = classify_motion(0.5, 0.99, (-0.0124, 0.001), -0.0124, True, False)
+    >>> words.split(", then ")[0]
+    'falls short of the linear prediction (size ×0.5 over the run against ×0.99 linear)'
+    >>> words.split(", then ")[1]
+    'decays at the linear rate; a sticking point entered a nip'
     """
     floor = max(_LINEAR_RATE_TOLERANCE * abs(linear_rate), 1e-3)
 
@@ -171,12 +174,13 @@ def classify_motion(
     relative = size_ratio / linear_ratio
     if not events and abs(relative - 1.0) <= 0.1 and (not math.isfinite(late[0]) or same(linear_rate)):
         return f"linear: {verb} at the linear rate"
+    size = f"size ×{size_ratio:.3g} over the run against ×{linear_ratio:.3g} linear"
     if relative < 0.9:
-        first = f"drops to {100 * size_ratio:.0f} % of its initial size"
+        first = f"falls short of the linear prediction ({size})"
     elif relative > 1.1:
-        first = f"grows to {100 * size_ratio:.0f} % of its initial size"
+        first = f"exceeds the linear prediction ({size})"
     else:
-        first = "keeps its initial size to within 10 %"
+        first = f"follows the linear prediction in size ({size})"
     if not math.isfinite(late[0]) or (same(linear_rate) and same(0.0) and linear_rate != 0.0):
         then = "stays bounded (over this run a decay at the linear rate and a constant size are not told apart)"
     elif same(linear_rate):

@@ -173,8 +173,14 @@ REPORT_EXTRA_INPUTS.update(
         "nonlinear_verification": "reports/verification.md",
         "verification_figure": "reports/verification.png",
         "verification_table": "reports/verification.csv",
-        **{f"beyond_linear_{case}": f"reports/beyond_{case}.md" for case in BEYOND_CASES},
-        **{f"beyond_linear_{case}_figure": f"reports/beyond_{case}.png" for case in BEYOND_CASES},
+        **{
+            key: path
+            for case in BEYOND_CASES
+            for key, path in (
+                (f"beyond_linear_{case}", f"reports/beyond_{case}.md"),
+                (f"beyond_linear_{case}_figure", f"reports/beyond_{case}.png"),
+            )
+        },
         "mechanism": "reports/mechanism.md",
         "random_stability_scan": "reports/scan.md",
         "random_stability_scan_figure": "reports/scan.png",

@@ -157,3 +157,50 @@ def report_inputs(wildcards) -> dict:
     }
     inputs.update(REPORT_EXTRA_INPUTS)
     return inputs
+
+
+# -- the nonlinear stage (workflow/rules/simulate.smk) ----------------------------------------
+
+VERIFY_MODELS = list(config["verification"]["models"])
+BEYOND_CASES = list(config["beyond"]["cases"])
+SCAN_MODELS = list(config["scan"]["models"])
+MECHANISM_MODELS = list(config["mechanism"]["models"])
+
+
+def verification_cases(model: str) -> dict:
+    """Named parameter points of ``model``: nominal, both ends of its one-axis sweeps, config cases."""
+    base = dict(config["models"].get(model, {}))
+    cases = {"nominal": base}
+    if config["verification"]["sweep_ends"]:
+        for name, spec in SPECS.items():
+            if spec.model != model or len(spec.axes) != 1:
+                continue
+            values = spec.axes[0].values
+            for end, value in (("start", values[0]), ("end", values[-1])):
+                cases[f"{name}_{end}"] = spec.parameters_at([value]).as_floats()
+    for name, overrides in config["verification"]["cases"].get(model, {}).items():
+        cases[name] = {**base, **overrides}
+    return cases
+
+
+def _check_nonlinear_config() -> None:
+    problems = []
+    for model, cases in config["verification"]["cases"].items():
+        for name, overrides in cases.items():
+            try:
+                get_model(model).parameters({**config["models"].get(model, {}), **overrides})
+            except ParameterError as exc:
+                problems.append(f"config.verification.cases.{model}.{name}: {exc}")
+    for name, case in config["beyond"]["cases"].items():
+        try:
+            get_model(case["model"]).parameters({**config["models"].get(case["model"], {}), **case["parameters"]})
+        except ParameterError as exc:
+            problems.append(f"config.beyond.cases.{name}.parameters: {exc}")
+        ratios = case["amplitude_ratios"]
+        if any(b <= a for a, b in zip(ratios, ratios[1:])):
+            problems.append(f"config.beyond.cases.{name}.amplitude_ratios = {ratios!r} is not allowed: must increase")
+    if problems:
+        raise WorkflowError("Invalid configuration:\n    " + "\n    ".join(problems))
+
+
+_check_nonlinear_config()

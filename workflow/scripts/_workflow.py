@@ -13,7 +13,6 @@ import logging
 import os
 import shlex
 import sys
-import tempfile
 import traceback
 from collections.abc import Iterator, Sequence
 from datetime import UTC, datetime
@@ -89,17 +88,15 @@ def logged(path: str | None) -> Iterator[logging.Logger]:
 
 def atomic_write(path: str | os.PathLike[str], data: bytes | str) -> Path:
     """Write ``data`` to ``path`` through a temporary file in the same directory (no half-written files)."""
-    target = Path(path)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data.encode() if isinstance(data, str) else data)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)  # mkstemp creates 0600; give the file the usual permissions
-        os.replace(tmp, target)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return target
+    from calstudy.io.atomic import atomic_write as write
+
+    return write(path, data)
+
+
+def write_png(path: str | os.PathLike[str], fig: Any, dpi: int = 150) -> Path:
+    """Save a matplotlib figure as PNG, atomically."""
+    import io
+
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=dpi)
+    return atomic_write(path, buf.getvalue())

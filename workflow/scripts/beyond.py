@@ -8,18 +8,17 @@ Stand-alone::
 """
 
 import argparse
-import io
 import json
 from pathlib import Path
 
-from _workflow import DEFAULT_CONFIG, atomic_write, command, configfile_args, history, load_config, logged
-from calstudy.figures_nonlinear import beyond_figure
-from calstudy.summaries import beyond_summary
+from _workflow import DEFAULT_CONFIG, atomic_write, command, configfile_args, history, load_config, logged, write_png
 
 from calstudy.beyond import amplitude_study
+from calstudy.figures_nonlinear import beyond_figure
 from calstudy.io.netcdf import config_sha256, write_dataset
 from calstudy.io.recording import write_recording
 from calstudy.models import get_model
+from calstudy.summaries import beyond_summary
 
 
 def main(
@@ -75,9 +74,7 @@ def main(
             write_recording(traj, out_dir / f"{run_id}.rrd", scene_every=4)
     write_dataset(ds, output, config_hash=sha, history=history(cmd, rule))
     fig = beyond_figure(ds)
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=150)
-    atomic_write(png, buf.getvalue())
+    write_png(png, fig)
     head = f"**Case `{name}`** ({case['model']}): {case.get('description', '')}\n\n"
     atomic_write(md, head + beyond_summary(ds) + f"\n\nRegenerate: `{cmd}`\n")
     print(f"{output}: {len(study.trajectories)} runs in {study.wall_time:.1f} s")

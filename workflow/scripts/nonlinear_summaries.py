@@ -8,13 +8,12 @@ Stand-alone::
 """
 
 import argparse
-import io
 
-from _workflow import atomic_write, logged
+from _workflow import atomic_write, logged, write_png
+
 from calstudy.figures_nonlinear import scan_figure
-from calstudy.summaries import mechanism_summary, scan_summary
-
 from calstudy.io.netcdf import read_dataset
+from calstudy.summaries import mechanism_summary, scan_summary
 
 
 def main(
@@ -24,9 +23,7 @@ def main(
     scan_ds = [read_dataset(p) for p in scans]
     atomic_write(scan_md, scan_summary(scan_ds))
     fig = scan_figure(scan_ds)
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=150)
-    atomic_write(scan_png, buf.getvalue())
+    write_png(scan_png, fig)
     parts = []
     for c, s in zip(contributions, sensitivities, strict=True):
         parts.append(mechanism_summary(read_dataset(c), read_dataset(s)))

@@ -11,11 +11,11 @@ import csv
 import io
 
 import xarray as xr
-from _workflow import DEFAULT_CONFIG, atomic_write, command, configfile_args, history, load_config, logged
-from calstudy.figures_nonlinear import verification_figure
-from calstudy.summaries import verification_summary
+from _workflow import DEFAULT_CONFIG, atomic_write, command, configfile_args, history, load_config, logged, write_png
 
+from calstudy.figures_nonlinear import verification_figure
 from calstudy.io.netcdf import config_sha256, read_dataset, write_dataset
+from calstudy.summaries import verification_summary
 from calstudy.verification import table_records
 
 
@@ -37,9 +37,7 @@ def main(
     )
     write_dataset(table, nc, config_hash=config_sha256(config), history=history(cmd, rule))
     fig = verification_figure(table)
-    out = io.BytesIO()
-    fig.savefig(out, format="png", dpi=150)
-    atomic_write(png, out.getvalue())
+    write_png(png, fig)
     atomic_write(md, verification_summary(table) + f"\n\nRegenerate: `{cmd}`\n")
     print(f"{csv_path}: {len(records)} rows")
 

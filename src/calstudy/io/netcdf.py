@@ -16,7 +16,6 @@ import hashlib
 import json
 import os
 import sys
-import tempfile
 from collections.abc import Mapping
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
@@ -26,6 +25,7 @@ import numpy as np
 import xarray as xr
 
 from .. import __version__
+from .atomic import atomic_path
 
 __all__ = ["PACKAGES", "add_provenance", "check_cf", "config_sha256", "package_versions", "read_dataset", "write_dataset"]
 
@@ -79,20 +79,9 @@ def write_dataset(ds: xr.Dataset, path: str | os.PathLike[str], *, config_hash: 
     """Check, stamp with provenance and write ``ds`` to ``path`` (NetCDF4) atomically."""
     check_cf(ds)
     out = add_provenance(ds, config_hash=config_hash, history=history)
-    target = Path(path)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
-    os.close(fd)
-    try:
+    with atomic_path(path) as tmp:
         out.to_netcdf(tmp, format="NETCDF4", engine="netcdf4")
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)  # mkstemp creates 0600; results are meant to be shared
-        os.replace(tmp, target)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return target
+    return Path(path)
 
 
 def read_dataset(path: str | os.PathLike[str]) -> xr.Dataset:

@@ -170,3 +170,25 @@ def test_gauss_rule_is_converged() -> None:
     ref = model.nip_forces(p, q, qd, nodes=40)
     for nodes in (6, 8):
         np.testing.assert_allclose(model.nip_forces(p, q, qd, nodes=nodes), ref, rtol=1e-13)
+
+
+def test_shared_nodes_of_both_faces_equal_separate_faces() -> None:
+    """The two-roller hot path (one node set for both faces) equals two separate face integrals."""
+    from calstudy.nip import slip_face_force, slip_two_faces
+
+    model = get_model("two-roller")
+    rng = np.random.default_rng(3)
+    for slip1, slip2 in [(-0.01, 0.01), (1e-4, 5e-5), (5e-5, 1e-4), (0.01, 0.01), (-0.01, -0.01)]:
+        p = model.parameters(slip1=slip1, slip2=slip2)
+        q = rng.normal(scale=[1e-6, 2e-6, 1e-6, 2e-6], size=(20, 4))
+        nip = two_roller_nip(p.r1, p.r2, p.h0, p.h1, *q.T)
+        c1 = rng.uniform(0.9998, 1.0001, 20)
+        c2 = rng.uniform(0.9998, 1.0001, 20)
+        common = dict(kby=p.kby, mu=p.mu, compression=nip.compression, s_hat=nip.s_hat)
+        a1 = slip_face_force(r=p.r1, r_other=p.r2, cos_beta_stick=c1, **common)
+        a2 = slip_face_force(r=p.r2, r_other=p.r1, cos_beta_stick=c2, **common)
+        b1, b2 = slip_two_faces(r1=p.r1, r2=p.r2, cos_beta_stick1=c1, cos_beta_stick2=c2, **common)
+        for a, b in ((a1, b1), (a2, b2)):
+            np.testing.assert_allclose(b.normal, a.normal, rtol=1e-13)
+            np.testing.assert_allclose(b.tangential, a.tangential, rtol=1e-12, atol=1e-9)
+            np.testing.assert_array_equal(b.s_stick, a.s_stick)

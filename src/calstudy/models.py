@@ -51,7 +51,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from .geometry import single_nip, two_roller_nip
-from .nip import FaceForce, slip_face_force, stick_face_force
+from .nip import FaceForce, slip_face_force, slip_two_faces, stick_face_force
 from .parameters import ParameterError, Parameters, ParameterSpec
 from .quadrature import DEFAULT_NODES
 
@@ -522,9 +522,17 @@ class TwoRoller(_TwoRollers):
         # Eq. (18): v_i · t = v, with Ċ1 = (ẋ1, ẏ1) and Ċ2 = (ẋ2, -ẏ2) (y2 points down).
         cos_st1 = (p.v - qdot[..., 0] * ca - qdot[..., 1] * sa) / (spin1 * p.r1)
         cos_st2 = (p.v - qdot[..., 2] * ca + qdot[..., 3] * sa) / (spin2 * p.r2)
-        common = dict(kby=p.kby, mu=p.mu, compression=nip.compression, s_hat=nip.s_hat, nodes=nodes)
-        f1 = slip_face_force(r=p.r1, r_other=p.r2, cos_beta_stick=cos_st1, **common)
-        f2 = slip_face_force(r=p.r2, r_other=p.r1, cos_beta_stick=cos_st2, **common)
+        f1, f2 = slip_two_faces(
+            kby=p.kby,
+            mu=p.mu,
+            r1=p.r1,
+            r2=p.r2,
+            compression=nip.compression,
+            s_hat=nip.s_hat,
+            cos_beta_stick1=cos_st1,
+            cos_beta_stick2=cos_st2,
+            nodes=nodes,
+        )
         return NipState(nip.in_contact, nip.h_min, nip.s_hat, sa, (f1, f2))
 
 

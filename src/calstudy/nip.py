@@ -33,6 +33,7 @@ __all__ = [
     "bedding_line_load",
     "friction_tangent_ratio",
     "slip_face_force",
+    "slip_two_faces",
     "stick_face_force",
     "sticking_point",
 ]
@@ -159,6 +160,60 @@ def slip_face_force(
     normal = np.sum(wl, axis=-1)
     tangential = np.sum(wl * ratio, axis=-1)
     return FaceForce(normal=normal, tangential=tangential, s_stick=s_st)
+
+
+def slip_two_faces(
+    *,
+    kby: np.ndarray | float,
+    mu: np.ndarray | float,
+    r1: np.ndarray | float,
+    r2: np.ndarray | float,
+    compression: np.ndarray,
+    s_hat: np.ndarray,
+    cos_beta_stick1: np.ndarray,
+    cos_beta_stick2: np.ndarray,
+    nodes: int = DEFAULT_NODES,
+) -> tuple[FaceForce, FaceForce]:
+    """Both faces of the two-roller nip in Coulomb slip, on one shared set of nodes.
+
+    The same as two calls of :func:`slip_face_force` (tested), but the nip is
+    split once at both sticking points, ``[0, a]``, ``[a, b]``, ``[b, s_hat]``
+    with ``a <= b`` the two sticking points, so the line load ``F_bn`` is
+    evaluated once for both rollers: on the first piece both rollers drive the
+    paper, on the last both are driven, on the middle one the roller with the
+    farther sticking point drives. This is the hot path of the simulations.
+    """
+    st1 = sticking_point(cos_beta_stick1, r1, s_hat)
+    st2 = sticking_point(cos_beta_stick2, r2, s_hat)
+    a = np.minimum(st1, st2)
+    b = np.maximum(st1, st2)
+    s_hat = np.broadcast_to(np.asarray(s_hat, dtype=float), a.shape)
+    lo = np.stack([np.zeros_like(a), a, b], axis=-1)
+    hi = np.stack([a, b, s_hat], axis=-1)
+    s, w = gauss_legendre(lo, hi, nodes)  # (..., 3, n)
+    comp = np.asarray(compression)[..., None, None]
+    r1_ = np.asarray(r1)[..., None, None]
+    r2_ = np.asarray(r2)[..., None, None]
+    s2 = np.square(s)
+    root1 = np.sqrt(np.square(r1_) - s2)
+    root2 = np.sqrt(np.square(r2_) - s2)
+    load = np.asarray(kby)[..., None, None] * np.maximum(comp - s2 / (r1_ + root1) - s2 / (r2_ + root2), 0.0)
+    wl = w * load
+    normal = np.sum(wl, axis=(-2, -1))
+    mu_ = np.asarray(mu)[..., None, None]
+    # middle piece: active for the roller whose sticking point is the farther one
+    first_drives = (st1 >= st2)[..., None]
+    ones = np.ones_like(first_drives, dtype=float)
+    sign1 = np.concatenate([ones, np.where(first_drives, 1.0, -1.0), -ones], axis=-1)[..., None]
+    sign2 = np.concatenate([ones, np.where(first_drives, -1.0, 1.0), -ones], axis=-1)[..., None]
+    faces = []
+    for r_, root, sign, st in ((r1_, root1, sign1, st1), (r2_, root2, sign2, st2)):
+        sin_b = s / r_
+        cos_b = root / r_
+        mus = mu_ * sign
+        ratio = (sin_b - mus * cos_b) / (cos_b + mus * sin_b)
+        faces.append(FaceForce(normal=normal, tangential=np.sum(wl * ratio, axis=(-2, -1)), s_stick=st))
+    return faces[0], faces[1]
 
 
 def _beta_minus_sin(beta: np.ndarray) -> np.ndarray:

@@ -58,6 +58,7 @@ sweeps:
 verification:
   sweep_ends: false
   periods: 8
+  refinements: 0                    # CI: no long re-runs (the default study does them)
   cases:
     two-roller:
       undamped: {d1x: 0.0, d1y: 0.0, d2x: 0.0, d2y: 0.0}

@@ -132,6 +132,7 @@ chunks: 1
 verification:
   sweep_ends: true
   periods: 12
+  refinements: 1                    # rows missing the uncertainty target are run again, longer
   recordings: true
   cases:
     single-slip:

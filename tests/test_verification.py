@@ -149,3 +149,19 @@ def test_bad_input() -> None:
         verify(model, {"n": model.parameters()}, periods=2)
     with pytest.raises(ValueError, match="single parameter point"):
         verify(model, {"n": model.parameters(kby=np.array([1e12, 2e12]))})
+
+
+def test_refinement_lengthens_runs_that_miss_the_uncertainty_target() -> None:
+    """A weakly damped 212 Hz nip mode over 4 periods cannot resolve σ to 0.05 %; one refinement,
+    lengthened by the T^(-1/2) law, does — and the growth rate still agrees with the linear one."""
+    from calstudy.models import get_model
+    from calstudy.verification import UNCERTAINTY_TARGET, verify
+
+    model = get_model("single-slip")
+    case = {"weak": model.parameters(dx=10.0, dy=10.0)}
+    short = verify(model, case, [1], periods=4, refinements=0).table
+    assert int(short["uncertainty_pass"][0]) == 0
+    refined = verify(model, case, [1], periods=4, refinements=1).table
+    assert int(refined["periods"][0]) > 4 * 4
+    assert float(refined["growth_rate_relative_uncertainty"][0]) <= UNCERTAINTY_TARGET
+    assert int(refined["uncertainty_pass"][0]) == 1 and int(refined["growth_rate_pass"][0]) == 1

@@ -101,6 +101,10 @@ PERIODS = 12
 #: Targets (issue 4): frequencies within 0.01 %, growth rates within 0.5 %.
 FREQUENCY_TOLERANCE = 1e-4
 GROWTH_RATE_TOLERANCE = 5e-3
+#: Target of the relative growth-rate uncertainty: a tenth of the tolerance.
+UNCERTAINTY_TARGET = 0.1 * GROWTH_RATE_TOLERANCE
+#: Longest lengthening of a run whose growth-rate uncertainty misses its target.
+REFINE_MAX = 128
 #: Below ``|σ_lin| <= TINY_DAMPING_RATIO |λ|`` growth rates are judged absolutely.
 TINY_DAMPING_RATIO = 1e-8
 #: Coverage factor of the absolute comparisons.
@@ -225,10 +229,17 @@ def verify(
     periods: int = PERIODS,
     steps_per_period: float = STEPS_PER_PERIOD,
     harmonics: int = HARMONICS,
+    refinements: int = 0,
 ) -> Verification:
     """Verify the linear eigenvalues of ``model`` at each case by nonlinear simulation.
 
-    All cases and modes are integrated in one batch.
+    All cases and modes are integrated in one batch. Rows whose growth-rate
+    uncertainty misses its target (a tenth of the tolerance) — typically a
+    weakly damped fast mode, which decays too little over ``periods`` periods
+    to resolve ``σ`` — are simulated again over as many more periods as the
+    fit's ``T^(-1/2)`` error law asks for (at most :data:`REFINE_MAX` times as
+    many), up to ``refinements`` times; the table's ``periods`` column says
+    how long each row's run was.
 
     Parameters
     ----------
@@ -297,6 +308,33 @@ def verify(
             if (case, j, "reference") not in by_key:
                 continue
             rows.append(_row(model, case, j, eig, by_key, harmonics))
+    for _ in range(refinements):
+        short = [r for r in rows if not r["uncertainty_pass"] and not r["growth_rate_judged_absolutely"]]
+        if not short:
+            break
+        # the fit's error falls like T^(-1/2) (random-walk model of the residuals): lengthen the run
+        # by the factor that brings the worst row to 2/3 of the target, at most REFINE_MAX times
+        worst = max(float(r["growth_rate_relative_uncertainty"]) for r in short) / UNCERTAINTY_TARGET
+        factor = int(min(REFINE_MAX, max(2, math.ceil(1.5 * worst**2))))
+        periods *= factor
+        log.info("%s: %d row(s) miss the uncertainty target; again over %d periods", model.name, len(short), periods)
+        for case in dict.fromkeys(r["case"] for r in short):
+            wanted = [int(r["mode"]) for r in short if r["case"] == case]
+            again = verify(
+                model,
+                {case: cases[case]},
+                wanted,
+                amplitude_ratio=amplitude_ratio,
+                periods=periods,
+                steps_per_period=steps_per_period,
+                harmonics=harmonics,
+                refinements=0,
+            )
+            redo = {(case, int(m)) for m in wanted}
+            trajectories = [t for t in trajectories if (t.attrs["case"], int(t.attrs["mode"])) not in redo] + again.trajectories
+            fits = fits + again.fits
+            new_rows = {(rec["case"], int(rec["mode"])): rec for rec in table_records(again.table)}
+            rows = [new_rows.get((r["case"], int(r["mode"])), r) for r in rows]
     table = _table(rows)
     table.attrs.update(
         model=model.name,
@@ -365,7 +403,7 @@ def _row(model: NipModel, case: str, j: int, eig: Eigenanalysis, by_key: Mapping
     else:
         growth_pass = abs(d_sigma) <= GROWTH_RATE_TOLERANCE * abs(sigma_lin)
         step_ok = abs(step_change) < GROWTH_RATE_TOLERANCE * abs(sigma_lin)
-        unc_ok = u <= 0.1 * GROWTH_RATE_TOLERANCE * abs(sigma_lin)
+        unc_ok = u <= UNCERTAINTY_TARGET * abs(sigma_lin)
         rel_d = d_sigma / abs(sigma_lin)
         rel_u = u / abs(sigma_lin)
         step_metric = step_change / abs(sigma_lin)

@@ -10,6 +10,7 @@ rule verify:
     params:
         cases=lambda wildcards: json.dumps(verification_cases(wildcards.model), sort_keys=True),
         periods=config["verification"]["periods"],
+        refinements=config["verification"]["refinements"],
         recordings=config["verification"]["recordings"],
         configfiles=CONFIGFILES,
     log:

@@ -121,6 +121,14 @@ properties:
         minimum: 4
         maximum: 10000
         default: 12
+      refinements:
+        description: >-
+          How often rows whose growth-rate uncertainty misses its target (a tenth of the tolerance) are
+          simulated again over more periods (0: never).
+        type: integer
+        minimum: 0
+        maximum: 5
+        default: 1
       recordings:
         description: Write a Rerun recording (.rrd) and a NetCDF trajectory per simulation.
         type: boolean

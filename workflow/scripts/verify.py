@@ -32,6 +32,7 @@ def main(
     cases: dict[str, dict[str, float]],
     periods: int,
     recordings: bool,
+    refinements: int = 1,
     output: str,
     trajectories: str,
     configfiles: list[str],
@@ -39,7 +40,7 @@ def main(
 ) -> None:
     """Verify ``model`` at ``cases`` and write the table, the trajectories and the recordings."""
     m = get_model(model)
-    result = verify(m, cases, periods=periods)
+    result = verify(m, cases, periods=periods, refinements=refinements)
     sha = config_sha256(config)
     cmd = command(
         "verify.py",
@@ -80,6 +81,7 @@ if "snakemake" in globals():
             model=sm.wildcards.model,
             cases=json.loads(sm.params.cases),
             periods=int(sm.params.periods),
+            refinements=int(sm.params.refinements),
             recordings=bool(sm.params.recordings),
             output=sm.output.table,
             trajectories=sm.output.trajectories,
@@ -92,6 +94,7 @@ elif __name__ == "__main__":
     parser.add_argument("--model", required=True)
     parser.add_argument("--cases", default='{"nominal": {}}', help="JSON: case name -> parameter overrides")
     parser.add_argument("--periods", type=int, default=12)
+    parser.add_argument("--refinements", type=int, default=1)
     parser.add_argument("--no-recordings", action="store_true")
     parser.add_argument("--output", required=True)
     parser.add_argument("--trajectories", required=True, help="directory for the trajectories and recordings")

@@ -313,9 +313,10 @@ def verify(
         if not short:
             break
         # the fit's error falls like T^(-1/2) (random-walk model of the residuals): lengthen the run
-        # by the factor that brings the worst row to 2/3 of the target, at most REFINE_MAX times
+        # by the factor that brings the worst row to ~0.6 of the target (the step-halving part of u
+        # does not shrink), at most REFINE_MAX times
         worst = max(float(r["growth_rate_relative_uncertainty"]) for r in short) / UNCERTAINTY_TARGET
-        factor = int(min(REFINE_MAX, max(2, math.ceil(1.5 * worst**2))))
+        factor = int(min(REFINE_MAX, max(2, math.ceil(3.0 * worst**2))))
         periods *= factor
         log.info("%s: %d row(s) miss the uncertainty target; again over %d periods", model.name, len(short), periods)
         for case in dict.fromkeys(r["case"] for r in short):

@@ -47,7 +47,15 @@ sweeps:
       - {name: omega1_scale, keys: [omega1], relative: true, long_name: "upper roller frequency ω1/ω1,0", units: "1",
          spacing: linear, start: 1.6, stop: 1.95, num: 15}
       - {name: d_scale, keys: [d1x, d1y, d2x, d2y], relative: true, long_name: "bearing damping d/d0", units: "1",
-         spacing: log, start: 1.0e-4, stop: 1.0, num: 9}
+         spacing: log, start: 1.0e-4, stop: 10.0, num: 11}
+  tuned_damping:
+    axes:
+      - {name: d_scale, keys: [d1x, d1y, d2x, d2y], relative: true, long_name: "bearing damping d/d0", units: "1",
+         spacing: log, start: 0.1, stop: 10.0, num: 15}
+  tuned_bedding:
+    axes:
+      - {name: kby_scale, keys: [kby], relative: true, long_name: "paper bedding stiffness k_by/k_by0", units: "1",
+         spacing: log, start: 0.25, stop: 4.0, num: 15}
   stick_soft_paper:
     axes:
       - {name: omega2_scale, keys: [omega2], relative: true, long_name: "lower roller frequency ω2/ω2,0", units: "1",

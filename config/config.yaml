@@ -86,14 +86,33 @@ sweeps:
     model: two-roller
     description: >-
       Beyond the paper: both rollers drive the paper (slip1 = slip2 = +0.01) and the upper
-      roller's suspension frequency ω1 is tuned through the lower one's (30.6 Hz at ω1/ω1,0 = 1.77);
-      where the two x-modes coincide the circulatory nip coupling makes them flutter at low damping.
+      roller's suspension frequency ω1 is tuned through the lower one's (30.6 Hz at ω1/ω1,0 = 1.77).
+      Where the two x-modes come within ~0.3 % of each other the circulatory nip coupling makes them
+      flutter, with growth rates of a few 1e-2 1/s even at Table 1's bearing damping.
     parameters: {slip1: 0.01}
     axes:
       - {name: omega1_scale, keys: [omega1], relative: true, long_name: "upper roller frequency ω1/ω1,0", units: "1",
          spacing: linear, start: 1.6, stop: 1.95, num: 71}
       - {name: d_scale, keys: [d1x, d1y, d2x, d2y], relative: true, long_name: "bearing damping d/d0", units: "1",
-         spacing: log, start: 1.0e-4, stop: 1.0, num: 41}
+         spacing: log, start: 1.0e-4, stop: 10.0, num: 51}
+  tuned_damping:
+    model: two-roller
+    description: >-
+      The faithful model's flutter near 30 Hz: both rollers driving (slip1 = +0.01) and ω1 = 1.772 ω1,0
+      (30.65 Hz, next to the lower roller's 30.6 Hz). The damping sweep locates the critical bearing damping.
+    parameters: {slip1: 0.01, omega1: 192.61}
+    axes:
+      - {name: d_scale, keys: [d1x, d1y, d2x, d2y], relative: true, long_name: "bearing damping d/d0", units: "1",
+         spacing: log, start: 0.1, stop: 10.0, num: 81}
+  tuned_bedding:
+    model: two-roller
+    description: >-
+      The same tuned, both-driving point: the paper bedding stiffness k_by swept, to compare with the
+      paper's statement that a higher k_by destabilises.
+    parameters: {slip1: 0.01, omega1: 192.61}
+    axes:
+      - {name: kby_scale, keys: [kby], relative: true, long_name: "paper bedding stiffness k_by/k_by0", units: "1",
+         spacing: log, start: 0.25, stop: 4.0, num: 81}
   stick_soft_paper:
     model: two-roller-stick
     description: >-
@@ -112,7 +131,7 @@ figures:
   figure7: damping
   figure8: bedding
   stability_maps: [damping_bedding, frequency_ratio_damping, both_driving, stick_soft_paper]
-  root_loci: [damping_log, frequency_ratio, friction, slip_upper, stick_shear]
+  root_loci: [damping_log, frequency_ratio, friction, slip_upper, stick_shear, tuned_damping, tuned_bedding]
   side_panel_above_hz: 100.0
 
 # How the paper's claims about Figures 6-8 are judged (fixed before looking at the results).

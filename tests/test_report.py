@@ -227,3 +227,28 @@ def test_findings_follow_the_evidence_numbers():
     assert "<strong>stable</strong>" in text and "30.58 Hz" in text and "falls linearly" in text and "-0.031" in text
     unstable = [Claim(4, "", "", REPRODUCED, "", {"unstable_modes": [1], "least_stable_mode": 1})]
     assert "stable</strong>" not in findings_html(unstable)
+
+
+def test_crossings_paragraph_names_the_sweep_the_side_and_the_value() -> None:
+    import numpy as np
+    import xarray as xr
+
+    from calstudy.report import crossings_html
+
+    d = np.linspace(0.1, 10.0, 11)
+    sigma = np.stack([0.05 - 0.02 * d, -0.01 - 0 * d], axis=-1)  # mode 0 crosses at d = 2.5, from unstable to stable
+    ds = xr.Dataset(
+        {
+            "growth_rate": (("d_scale", "mode"), sigma),
+            "critical_value": (("mode",), np.array([2.5, np.nan])),
+            "critical_frequency": (("mode",), np.array([30.6, np.nan])),
+            "mode_label": (("mode",), np.array(["30.6 Hz, x2", "17.2 Hz, x1"], dtype=object)),
+        },
+        coords={"d_scale": ("d_scale", d, {"long_name": "bearing damping d/d0"}), "mode": [0, 1]},
+        attrs={"model": "two-roller"},
+    )
+    html = crossings_html({"tuned": ds}, {"tuned": "a test sweep"})
+    assert "<code>tuned</code>" in html and "unstable below bearing damping d/d0 = 2.5" in html and "30.6 Hz, x2" in html
+    assert "17.2 Hz" not in html  # no crossing for that mode
+    stable = ds.assign(critical_value=(("mode",), np.array([np.nan, np.nan])))
+    assert "No growth rate crosses zero" in crossings_html({"tuned": stable})

@@ -183,6 +183,34 @@ def summary_section(claims: Sequence[Claim], *, text: str = "") -> Section:
     return Section("summary", "Summary: what is reproduced", f"{head}<ul>{items}</ul>{findings_html(claims)}{text}")
 
 
+def crossings_html(datasets: Mapping[str, xr.Dataset], descriptions: Mapping[str, str] | None = None) -> str:
+    """A paragraph naming every one-axis sweep in which a growth rate crosses zero (root-found critical values)."""
+    items = []
+    for name, ds in datasets.items():
+        if "critical_value" not in ds:
+            continue
+        axis = next(d for d in ds["growth_rate"].dims if d != "mode")
+        crit = np.asarray(ds["critical_value"].values, float)
+        for j in np.nonzero(np.isfinite(crit))[0]:
+            label = str(ds["mode_label"].values[j]) if "mode_label" in ds else f"mode {j}"
+            sigma = np.asarray(ds["growth_rate"].isel(mode=int(j)).values, float)
+            values = np.asarray(ds[axis].values, float)
+            above = float(np.mean(sigma[values > crit[j]])) if np.any(values > crit[j]) else float("nan")
+            side = "unstable above" if above > 0 else "unstable below"
+            freq = float(ds["critical_frequency"].values[j]) if "critical_frequency" in ds else float("nan")
+            desc = (descriptions or {}).get(name, "")
+            items.append(
+                f"<li><code>{_e(name)}</code> ({_e(ds.attrs.get('model', ''))}): {_e(label)} — {side} "
+                f"{_e(ds[axis].attrs.get('long_name', axis))} = {crit[j]:.4g} (at {freq:.4g} Hz). {_e(desc)}</li>"
+            )
+    if not items:
+        return "<p>No growth rate crosses zero in any one-axis sweep of this study.</p>"
+    return (
+        "<p>Beyond the paper's parameter point, a growth rate crosses zero (critical values by root-finding on the "
+        "linearised model) in these sweeps:</p><ul>" + "".join(items) + "</ul>"
+    )
+
+
 def findings_html(claims: Sequence[Claim]) -> str:
     """A paragraph on what the numbers mean, written from the claims' evidence numbers.
 

@@ -29,6 +29,7 @@ from calstudy.report import (
     Section,
     build_report,
     claims_section,
+    crossings_html,
     errata_section,
     figures_section,
     markdown_section,
@@ -130,7 +131,7 @@ def main(
     rows = [_dataset_row(p) for p in [*nominal, *grids, *linear]]
     commands.append(("any one dataset", "the command in the dataset's history attribute (table below)"))
     sections = [
-        summary_section(claims),
+        summary_section(claims, text=crossings_html(lin, descriptions)),
         nominal_section(nominals, commands=eig_commands),
         figures_section(
             "figures",

@@ -1,6 +1,20 @@
 """Linearisation ``M q̈ + D q̇ + (K + N) q = 0`` (Eq. (23)) from the nonlinear forces.
 
-The nip forces are differentiated numerically: central differences with
+Two routes to the nip forces' Jacobians ``∂Q/∂q``, ``∂Q/∂q̇`` (``method``):
+
+* ``"analytic"``: :func:`calstudy.physics.jacobians.nip_force_jacobians`, the quadrature
+  differentiated under the integral sign (Leibniz's rule for the moving nip ends and
+  sticking points). Available for the exact classes of the four faithful models
+  (:func:`calstudy.physics.jacobians.has_analytic_jacobians`).
+* ``"numerical"``, the reference: the nip forces differentiated numerically (below). Every
+  model, including the variant models of :mod:`calstudy.physics.variants` and any subclass,
+  which may change the forces.
+
+``"auto"`` (the default) takes the analytic route where it exists and the numerical one
+otherwise. ``docs/numerics.md`` gives the size of their difference (the numerical route's
+truncation) and the command that measures it.
+
+The numerical route: central differences with
 Richardson extrapolation, the step of every column chosen by a convergence
 test (the step, as a power of ten of the state's natural scale, where
 successive estimates agree best). Near a nip end the slip models' forces are
@@ -12,9 +26,9 @@ end (not differentiable there). Where a column's step would come within
 one-sided, away from it; only before a nip exit seen from inside the nip, a
 square-root branch point (Eq. (9a)'s ``1/sin α_st``), the step is capped
 instead. No difference straddles the end: the result is the derivative of the
-side the steady state lies on, right up to the nip end. No closed form is used here;
-:mod:`calstudy.physics.closed_forms` implements the paper's Eqs. (8)–(11) and
-(29)–(30) independently and the tests compare the two.
+side the steady state lies on, right up to the nip end. No closed form is used in
+either route: :mod:`calstudy.physics.closed_forms` implements the paper's Eqs. (8)–(11) and
+(29)–(30) independently and the tests compare them.
 
 Examples
 --------
@@ -22,8 +36,8 @@ Examples
 >>> from calstudy.numerics.linearization import linearize
 >>> model = get_model("single-slip")
 >>> sys = linearize(model, model.parameters())
->>> sys.dofs
-('x', 'y')
+>>> sys.dofs, sys.jacobian_method
+(('x', 'y'), 'analytic')
 >>> bool(abs(sys.N[0, 1]) > 0)     # the one-sided coupling of Eq. (10)
 True
 """
@@ -35,16 +49,34 @@ from dataclasses import dataclass
 import numpy as np
 import xarray as xr
 
+from calstudy.physics.jacobians import has_analytic_jacobians, nip_force_jacobians
 from calstudy.physics.models import NipModel
-from calstudy.physics.parameters import Parameters
+from calstudy.physics.parameters import ParameterError, Parameters
 
-__all__ = ["CANDIDATE_EXPONENTS", "EDGE_STEP_FRACTION", "EdgeSteps", "LinearSystem", "edge_steps", "linearize", "nip_jacobians"]
+__all__ = [
+    "ANALYTIC_ROUNDOFF",
+    "CANDIDATE_EXPONENTS",
+    "EDGE_STEP_FRACTION",
+    "JACOBIAN_METHODS",
+    "EdgeSteps",
+    "LinearSystem",
+    "edge_steps",
+    "jacobian_method",
+    "linearize",
+    "nip_jacobians",
+    "numerical_jacobians",
+]
 
 #: Steps tried by the convergence test: natural scale × 10^-k.
 CANDIDATE_EXPONENTS = tuple(range(1, 10))
 #: Largest step as a fraction of the distance to the nearest non-differentiable state
 #: (a sticking point at a nip end): the Richardson error then scales as this fraction⁴.
 EDGE_STEP_FRACTION = 1e-2
+#: Values of ``method``: ``"auto"`` picks the analytic route where the model has one.
+JACOBIAN_METHODS = ("auto", "analytic", "numerical")
+#: Error estimate of the analytic route, per point: this many ε times the largest entry of the
+#: matrix (round-off of the sums; the quadrature's error is below it, ``docs/numerics.md``).
+ANALYTIC_ROUNDOFF = 64.0 * float(np.finfo(float).eps)
 
 
 @dataclass(frozen=True)
@@ -61,10 +93,14 @@ class LinearSystem:
         Symmetric and skew-symmetric parts of the stiffness ``K_b - ∂Q/∂q``
         (``N`` is the circulatory part).
     jacobian_error
-        Estimated absolute error of every entry of ``D`` and ``K + N`` from
-        the Richardson step (shape ``(..., 2, n, n)``: damping, stiffness).
+        Estimated absolute error of every entry of ``D`` and ``K + N`` (shape
+        ``(..., 2, n, n)``: damping, stiffness): from the Richardson step on the
+        numerical route, :data:`ANALYTIC_ROUNDOFF` times the matrix's largest entry on the
+        analytic one.
     parameters
         The parameter set the matrices belong to.
+    jacobian_method
+        ``"analytic"`` or ``"numerical"``: the route the nip Jacobians took.
     """
 
     model: str
@@ -75,6 +111,7 @@ class LinearSystem:
     N: np.ndarray
     jacobian_error: np.ndarray
     parameters: Parameters
+    jacobian_method: str = "numerical"
 
     @property
     def stiffness(self) -> np.ndarray:
@@ -263,11 +300,12 @@ def _choose_exponents(model: NipModel, p: Parameters, z0: np.ndarray) -> np.ndar
     return np.where(all_zero, 6.0, exps)
 
 
-def nip_jacobians(
-    model: NipModel, p: Parameters, exponents: np.ndarray | None = None
+def numerical_jacobians(
+    model: NipModel, p: Parameters, z0: np.ndarray | None = None, exponents: np.ndarray | None = None
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """``∂Q/∂q``, ``∂Q/∂q̇`` at the steady state, their error estimates, and the exponents used.
+    """The numerical route: ``∂Q/∂q``, ``∂Q/∂q̇`` at the state ``z0 = [q, q̇]`` and their error estimates.
 
+    ``z0`` (default the steady state, ``0``) has shape ``p.shape + (2n,)`` or ``(2n,)``.
     For a sweep (array parameters) the convergence test runs at the first
     point and its exponents are used at every point with that point's own
     natural scales (each capped by that point's own distance to a nip end,
@@ -275,22 +313,70 @@ def nip_jacobians(
     """
     n = len(model.dofs)
     shape = p.shape
-    z0 = np.zeros((*shape, 2 * n))
+    z0 = np.zeros((*shape, 2 * n)) if z0 is None else np.broadcast_to(np.asarray(z0, dtype=float), (*shape, 2 * n))
     if exponents is None:
         ref = model.parameters(p.point((0,) * len(shape))) if shape else p
-        exponents = _choose_exponents(model, ref, np.zeros(2 * n))
+        exponents = _choose_exponents(model, ref, z0[(0,) * len(shape)])
     steps = _scales(model, p) * 10.0 ** -np.asarray(exponents)
     jac, err = _central(model, p, z0, steps, edge_steps(model, p, z0))
     return jac[..., :n], jac[..., n:], err[..., :n], err[..., n:]
 
 
-def linearize(model: NipModel, p: Parameters, exponents: np.ndarray | None = None) -> LinearSystem:
+def jacobian_method(model: NipModel, method: str = "auto", exponents: np.ndarray | None = None) -> str:
+    """The route ``method`` resolves to for ``model``: ``"analytic"`` or ``"numerical"``.
+
+    ``"auto"`` is analytic where :func:`~calstudy.physics.jacobians.has_analytic_jacobians`
+    holds (the exact faithful model classes, no ``variants``) and no ``exponents`` are given
+    (they are the numerical route's steps).
+
+    Raises
+    ------
+    ParameterError
+        ``method`` not one of :data:`JACOBIAN_METHODS`, or ``"analytic"`` for a model without
+        analytic Jacobians or together with ``exponents``.
+    """
+    if method not in JACOBIAN_METHODS:
+        raise ParameterError("method", method, f"method must be one of {', '.join(JACOBIAN_METHODS)}")
+    analytic = has_analytic_jacobians(model)
+    if method == "analytic" and not analytic:
+        why = f"model {model.name!r} ({type(model).__name__}) has no analytic Jacobians: use 'numerical' or 'auto'"
+        raise ParameterError("method", method, why)
+    if method == "analytic" and exponents is not None:
+        raise ParameterError("method", method, "exponents are the numerical route's steps: use method='numerical' with them")
+    if method == "auto":
+        return "analytic" if analytic and exponents is None else "numerical"
+    return method
+
+
+def nip_jacobians(
+    model: NipModel, p: Parameters, exponents: np.ndarray | None = None, *, method: str = "auto"
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """``∂Q/∂q``, ``∂Q/∂q̇`` at the steady state and their error estimates.
+
+    The route follows :func:`jacobian_method`; see :func:`numerical_jacobians` for the
+    numerical one (``exponents``: its steps) and :data:`ANALYTIC_ROUNDOFF` for the analytic
+    route's error estimate.
+    """
+    if jacobian_method(model, method, exponents) == "numerical":
+        return numerical_jacobians(model, p, exponents=exponents)
+    dq, dqdot = nip_force_jacobians(model, p)
+    return dq, dqdot, _roundoff(dq), _roundoff(dqdot)
+
+
+def _roundoff(jac: np.ndarray) -> np.ndarray:
+    size = np.max(np.abs(jac), axis=(-2, -1), keepdims=True)
+    return np.broadcast_to(ANALYTIC_ROUNDOFF * size, jac.shape)
+
+
+def linearize(model: NipModel, p: Parameters, exponents: np.ndarray | None = None, *, method: str = "auto") -> LinearSystem:
     """Linearise ``model`` about its steady state at parameters ``p`` (Eq. (23)).
 
     ``D = D_b - ∂Q/∂q̇`` and ``K + N = K_b - ∂Q/∂q``, split into symmetric
-    ``K`` and skew-symmetric ``N``.
+    ``K`` and skew-symmetric ``N``. ``method`` (``"auto"``, ``"analytic"``,
+    ``"numerical"``) chooses the route to the nip Jacobians (:func:`jacobian_method`).
     """
-    dq, dqdot, eq, eqdot = nip_jacobians(model, p, exponents)
+    route = jacobian_method(model, method, exponents)
+    dq, dqdot, eq, eqdot = nip_jacobians(model, p, exponents, method=route)
     stiffness = model.bearing_stiffness(p) - dq
     damping = model.bearing_damping(p) - dqdot
     sym = 0.5 * (stiffness + np.swapaxes(stiffness, -1, -2))
@@ -303,4 +389,5 @@ def linearize(model: NipModel, p: Parameters, exponents: np.ndarray | None = Non
         N=stiffness - sym,
         jacobian_error=np.stack([eqdot, eq], axis=-3),
         parameters=p,
+        jacobian_method=route,
     )

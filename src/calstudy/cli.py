@@ -1,10 +1,10 @@
 """Command line: ``calstudy eig``, ``calstudy bench`` and ``calstudy run STEP``.
 
-``calstudy eig MODEL [--set KEY=VALUE]... [--format table|json]`` prints the
+``calstudy eig MODEL [--set KEY=VALUE]... [--variant NAME]... [--format table|json]`` prints the
 eigenvalues of the linearised model at the given parameters (SI units). The
 JSON form is a contract read by other tools (``shared/CONTRACTS.md``)::
 
-    {"model": str, "parameters": {KEY: float},
+    {"model": str, "variants": [str], "parameters": {KEY: float},
      "eigenvalues": [{"growth_rate": σ (1/s), "frequency_hz": f,
                       "damping_ratio": ζ, "condition_number": κ}, ...]}
 
@@ -21,6 +21,13 @@ period against the nip transit time). The table form prints the same checks unde
 eigenvalues and a one-line verdict.
 Refused input exits with status 2 and a message naming the key and value.
 
+``--variant NAME`` (repeatable, issue 9) evaluates the model with the named alternative
+formulations applied (:func:`calstudy.physics.variants.variant_model`, linearised by
+:func:`calstudy.numerics.variant_linear.variant_eigenanalysis`); ``"variants"`` lists them in the
+order applied (empty for the faithful model). ``calstudy variants [--format table|json]`` lists
+every variant; its JSON is the contract
+``{"variants": [{"name": str, "description": str, "erratum": str | null}, ...]}``.
+
 ``calstudy run STEP ...`` runs one step of the study pipeline on its own, through the same
 function the Snakemake workflow calls (:mod:`calstudy.pipeline.run`; ``calstudy run --help``
 lists the steps).
@@ -36,11 +43,11 @@ from collections.abc import Sequence
 import numpy as np
 
 from calstudy import __version__
-from calstudy.numerics.eigen import eigenanalysis
-from calstudy.numerics.linearization import linearize
+from calstudy.numerics.variant_linear import variant_eigenanalysis
 from calstudy.physics.models import MODELS, get_model
 from calstudy.physics.parameters import ParameterError, parse_assignment
 from calstudy.physics.premises import premises, quasi_stationary_margin, validity
+from calstudy.physics.variants import VARIANTS, variant_model
 from calstudy.pipeline.config import ConfigError
 from calstudy.pipeline.run import add_run_parser, run_step
 
@@ -58,7 +65,7 @@ def _keys_help() -> str:
 
 
 def _eig(args: argparse.Namespace) -> int:
-    model = get_model(args.model)
+    model = variant_model(get_model(args.model), args.variant)
     pairs = [parse_assignment(a) for a in args.set]
     overrides = dict(pairs)
     for key in overrides:
@@ -66,7 +73,7 @@ def _eig(args: argparse.Namespace) -> int:
         if len(given) > 1:
             raise ParameterError(key, overrides[key], f"{key} is given {len(given)} times ({', '.join(given)}): give it once")
     p = model.parameters(overrides)
-    result = eigenanalysis(linearize(model, p))
+    result = variant_eigenanalysis(model, p)
     rows = result.table()
     # The verdict is about the least stable mode: its period is the one the quasi-stationary nip
     # must resolve (a stable ~200 Hz pair at the limit does not make a 30 Hz verdict void).
@@ -80,6 +87,7 @@ def _eig(args: argparse.Namespace) -> int:
     if args.format == "json":
         payload = {
             "model": model.name,
+            "variants": list(getattr(model, "variants", ())),
             "parameters": p.as_floats(),
             "eigenvalues": rows,
             "regime": model.regime(p),
@@ -100,6 +108,8 @@ def _eig(args: argparse.Namespace) -> int:
         print(json.dumps(payload, indent=2))
         return 0
     print(f"{model.name}: {model.title}")
+    if getattr(model, "variants", ()):
+        print(f"  variants: {', '.join(model.variants)}")
     for roller, regime in model.regime(p).items():
         print(f"  {roller}: {regime}")
     print(f"{'growth rate σ [1/s]':>22} {'frequency [Hz]':>16} {'damping ratio':>15} {'condition':>11} {'quasi-stat.':>12}")
@@ -115,6 +125,17 @@ def _eig(args: argparse.Namespace) -> int:
     for name, c in checks.items():
         print(f"{name:>22} {float(c.margin):>16.6g} {'yes' if c.holds else 'NO':>6}  {c.meaning}")
     print("all premises hold" if valid else f"premises violated: {', '.join(failed)}")
+    return 0
+
+
+def _variants(args: argparse.Namespace) -> int:
+    if args.format == "json":
+        rows = [{"name": v.name, "description": v.description, "erratum": v.erratum} for v in VARIANTS.values()]
+        print(json.dumps({"variants": rows}, indent=2))
+        return 0
+    width = max(len(name) for name in VARIANTS)
+    for v in VARIANTS.values():
+        print(f"{v.name:<{width}}  {v.erratum or '-':<4} {v.description}  [{v.equation}; {', '.join(v.models)}]")
     return 0
 
 
@@ -155,8 +176,22 @@ def build_parser() -> argparse.ArgumentParser:
     )
     eig.add_argument("model", choices=list(MODELS), metavar="MODEL", help=f"one of: {', '.join(MODELS)}")
     eig.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override a parameter (SI units)")
+    eig.add_argument(
+        "--variant",
+        action="append",
+        default=[],
+        metavar="NAME",
+        help="apply a named alternative formulation (repeatable; `calstudy variants` lists them)",
+    )
     eig.add_argument("--format", choices=["table", "json"], default="table")
     eig.set_defaults(func=_eig)
+    variants = sub.add_parser(
+        "variants",
+        help="list the named alternative formulations (printed forms, open choices)",
+        description="The variants of issue 9: name, erratum of docs/errata.md (- for an open choice), description.",
+    )
+    variants.add_argument("--format", choices=["table", "json"], default="table")
+    variants.set_defaults(func=_variants)
     bench = sub.add_parser("bench", help="speed of the linear stage and of the nip-force evaluation")
     bench.add_argument("--format", choices=["table", "json"], default="table")
     bench.add_argument("--points", type=_positive_int, default=2000, help="grid points for the linear-stage figures (>= 1)")

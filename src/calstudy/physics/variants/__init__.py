@@ -112,7 +112,7 @@ _ENTRIES = (
     ),
     Variant(
         "printed-eq15",
-        "paper thickness in the angles with the printed signs of α0 (Eq. (15))",
+        "paper thickness in the angles with the printed signs of α0, parenthesis after the r1 term (Eq. (15))",
         "E4",
         "Eq. (15)",
         "printed_eq15",
@@ -152,7 +152,7 @@ _ENTRIES = (
         "E8",
         "Eq. (17b)",
         "printed_eq17b",
-        _TWO,
+        ("two-roller",),  # the sticking models do not depend on the centre velocities (Eq. (27))
         "lower_velocity",
     ),
     Variant(

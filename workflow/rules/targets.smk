@@ -28,6 +28,8 @@ def study_outputs(wildcards) -> dict:
         "tuning": [f"results/validity/tuning_{s}.nc" for s in TUNED_SWEEPS],
         "coincidence": [f"results/coincidence/{m}.nc" for m in COINCIDENCE_MODELS],
         "damping": [f"results/damping/{c}.nc" for c in DAMPING_CASES],
+        "hypotheses": [f"results/hypotheses/{c}.nc" for c in HYPOTHESES]
+        + ["results/hypotheses.nc", "reports/hypotheses.csv", "reports/hypotheses.svg"],
     }
     # prefixed: the report's own keys (e.g. "damping" for reports/damping.md) stay
     outputs.update({f"study_{key}": value for key, value in extra.items()})

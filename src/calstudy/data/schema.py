@@ -723,6 +723,50 @@ DATASETS: dict[str, dict[str, Variable]] = {
         _PREMISE,
     ),
 }
+# the hypothesis table (issue 9, calstudy.studies.hypotheses): one combination of variants per row
+_C = ("combination",)
+DATASETS["hypotheses"] = _kind(
+    _v("combination", _C, "1", "formulation: faithful, or variants joined by + (calstudy.physics.variants)"),
+    _v("variants", _C, "1", "the variants applied, in registry order, joined by + ('' for the faithful model)"),
+    _v("made", _C, "1", "1 if the combination was evaluated, 0 if it cannot be made (see problem)"),
+    _v("problem", _C, "1", "why the combination cannot be made ('' if it was evaluated)"),
+    _v("table1_growth_rate", (*_C, "mode"), "1/s", "growth rate σ = Re λ at Table 1 (ascending frequency)", "Re λ"),
+    _v("table1_frequency", (*_C, "mode"), "Hz", "frequency Im λ / 2π at Table 1", "f"),
+    _v("table1_growth_rate_tolerance", (*_C, "mode"), "1/s", "round-off bound 100 ε κ |λ| of σ at Table 1"),
+    _v("least_stable_growth_rate", _C, "1/s", "σ of the least stable mode at Table 1", "max σ"),
+    _v("least_stable_frequency", _C, "Hz", "frequency of the least stable mode at Table 1", "f"),
+    _v("valid", _C, "1", _VALID + " at Table 1, quasi-stationary premise judged with the least stable mode (-1: not evaluated)"),
+    _v("premise_margin", (*_C, "premise"), "1", _MARGIN + " at Table 1 (NaN: not a premise of the model)", "margin"),
+    _v("failed_premises", _C, "1", "premises that fail at Table 1, comma-separated ('' if none)"),
+    _v("candidate_mode", _C, "1", "index of the candidate mode: least stable in the band, else least stable (-1: none)"),
+    _v("candidate_growth_rate", _C, "1/s", "σ of the candidate mode at Table 1", "σ"),
+    _v("candidate_frequency", _C, "Hz", "frequency of the candidate mode at Table 1", "f"),
+    _v("candidate_in_band", _C, "1", "1 if the candidate's frequency lies in the band of S1"),
+    _v("candidate_valid", _C, "1", _MODE_VALID + " (candidate mode at Table 1; -1: not evaluated)"),
+    _v("damping_growth_rate_change", _C, "1/s", "σ of the tracked candidate at the damping sweep's last point minus its first"),
+    _v("damping_frequency_change", _C, "1", "largest |f/f_Table1 - 1| of the tracked candidate along the damping sweep"),
+    _v("damping_trend", _C, "1", "1 if the tracked candidate's σ falls along the damping sweep (the configured trend)"),
+    _v("bedding_growth_rate_change", _C, "1/s", "σ of the tracked candidate at the k_by sweep's last point minus its first"),
+    _v("bedding_trend", _C, "1", "1 if the tracked candidate's σ rises along the k_by sweep (the configured trend)"),
+    _v("s1", _C, "1", "S1: the candidate lies in the band and grows (σ above round-off) at Table 1"),
+    _v("s2", _C, "1", "S2: along the damping sweep its σ falls and its frequency moves by less than the tolerance"),
+    _v("s3", _C, "1", "S3: along the k_by sweep its σ rises"),
+    _v("signatures_passed", _C, "1", "how many of S1, S2, S3 pass"),
+    _v("passes", _C, "1", "1 if S1, S2 and S3 all pass"),
+    _v("rank", _C, "1", "rank under the configured ranking (1: closest to the paper's Figures 6-8)"),
+    _v("damping_growth_rate", (*_C, "damping_value", "mode"), "1/s", "σ of each mode along the damping sweep (tracked)", "Re λ"),
+    _v("damping_frequency", (*_C, "damping_value", "mode"), "Hz", "frequency of each mode along the damping sweep", "f"),
+    _v("bedding_growth_rate", (*_C, "bedding_value", "mode"), "1/s", "σ of each mode along the k_by sweep (tracked)", "Re λ"),
+    _v("bedding_frequency", (*_C, "bedding_value", "mode"), "Hz", "frequency of each mode along the k_by sweep", "f"),
+    _v("damping_candidate_growth_rate", (*_C, "damping_value"), "1/s", "σ of the tracked candidate along the damping sweep", "σ"),
+    _v("damping_candidate_frequency", (*_C, "damping_value"), "Hz", "frequency of the tracked candidate along the damping sweep"),
+    _v("bedding_candidate_growth_rate", (*_C, "bedding_value"), "1/s", "σ of the tracked candidate along the k_by sweep", "σ"),
+    _v("bedding_candidate_frequency", (*_C, "bedding_value"), "Hz", "frequency of the tracked candidate along the k_by sweep"),
+    _v("damping_value", ("damping_value",), "1", "damping sweep axis (attribute damping_axis)"),
+    _v("bedding_value", ("bedding_value",), "1", "k_by sweep axis (attribute bedding_axis)"),
+    _v("mode", ("mode",), "1", "mode (ascending frequency at Table 1)"),
+    _PREMISE,
+)
 #: The dataset kinds.
 KINDS = tuple(DATASETS)
 
@@ -884,6 +928,13 @@ ATTRIBUTES: dict[str, Attribute] = {
         _a("critical_value_units", "str", "unit of the sweep axis (critical values)"),
         _a("modal_gap_hz", "float", "closest spacing of the coupled eigenfrequencies at the tuned point in Hz"),
         _a("detuning_relative", "float", "relative detuning of the sensitivity runs"),
+        # the hypothesis table (issue 9)
+        _a("hypothesis_criteria", "json", "the signature criteria: {band_hz, frequency_tolerance, trend}"),
+        _a("damping_axis", "json", "the damping sweep's axis (S2): name, keys, relative, long_name, units, spacing, values"),
+        _a("bedding_axis", "json", "the k_by sweep's axis (S3): name, keys, relative, long_name, units, spacing, values"),
+        _a("ranking", "str", "ranking keys, comma-separated, that order the combinations (calstudy.studies.hypotheses)"),
+        _a("best", "str", "first-ranked combination passing S1-S3 ('' if none)"),
+        _a("closest", "str", "first-ranked combination when none passes S1-S3 ('' if one passes)"),
     )
 }
 
@@ -1062,6 +1113,11 @@ def expected_variables(ds: xr.Dataset, kind: str | None = None) -> dict[str, Var
             out["critical_value"] = critical_value_variable(spec.axes[0])
         else:
             out.update({f"boundary_{a.name}": boundary_variable(a) for a in spec.axes})
+    if kind == "hypotheses":
+        for key in ("damping", "bedding"):
+            axis = decode_attribute(ds, f"{key}_axis", None)
+            if axis is not None:
+                out[f"{key}_value"] = Variable(f"{key}_value", (f"{key}_value",), str(axis["units"]), str(axis["long_name"]))
     if kind == "scan" and model is not None:
         out.update({s.key: parameter_variable(s, ("sample",)) for s in model.specs})
     if kind == "beyond":

@@ -339,6 +339,7 @@ def plan(config: dict[str, Any]) -> StudyPlan:
         ratios = case["amplitude_ratios"]
         if any(b <= a for a, b in itertools.pairwise(ratios)):
             problems.append(f"config.beyond.cases.{name}.amplitude_ratios = {ratios!r} is not allowed: must increase")
+    problems += _hypotheses_problems(config)
     if problems:
         raise ConfigError("Invalid configuration:\n    " + "\n    ".join(problems))
     cases = {}
@@ -356,6 +357,57 @@ def plan(config: dict[str, Any]) -> StudyPlan:
             named[name] = resolve_point(model, {**base, **overrides})  # a tuned key resolved (calstudy.studies.tuning)
         cases[model] = named
     return StudyPlan(sweeps=shapes, verification_cases=cases)
+
+
+def _hypotheses_problems(config: Mapping[str, Any]) -> list[str]:
+    """The hypothesis table's settings: known variants, combinations in registry order, 1-D sweeps that exist."""
+    from calstudy.physics.models import get_model
+    from calstudy.physics.parameters import ParameterError
+    from calstudy.physics.variants import VARIANTS, canonical
+
+    h = config["hypotheses"]
+    problems = []
+    where = "config.hypotheses"
+    if h["variants"] != "all":
+        for i, name in enumerate(h["variants"]):
+            if name not in VARIANTS:
+                problems.append(f"{where}.variants[{i}] = {name!r} is not allowed: known variants: {', '.join(VARIANTS)}")
+    for i, combo in enumerate(h.get("combinations") or []):
+        if combo == "faithful":
+            continue
+        names = combo.split("+")
+        try:
+            ordered = "+".join(canonical(names))
+        except ParameterError as exc:
+            problems.append(f"{where}.combinations[{i}] = {combo!r} is not allowed: {exc}")
+            continue
+        if ordered != combo:
+            problems.append(
+                f"{where}.combinations[{i}] = {combo!r} is not allowed: write the variants in registry order ({ordered!r})"
+            )
+    lo, hi = h["band_hz"]
+    if not lo < hi:
+        problems.append(f"{where}.band_hz = {[lo, hi]!r} is not allowed: needs [low, high] with low < high")
+    try:
+        model = get_model(h["model"])
+        model.parameters({**config["models"].get(h["model"], {}), **h["parameters"]})
+    except ParameterError as exc:
+        problems.append(f"{where}.parameters.{exc.key}: {exc}")
+        return problems
+    known = {s.key for s in model.specs}
+    for key, figure in (("damping_sweep", "figure7"), ("bedding_sweep", "figure8")):
+        name = h[key] or config["figures"][figure]
+        entry = config["sweeps"].get(name)
+        label = f"{where}.{key}" if h[key] else f"{where}.{key} (figures.{figure})"
+        if entry is None:
+            problems.append(f"{label} = {name!r} is not allowed: no such sweep; sweeps: {', '.join(config['sweeps'])}")
+        elif len(entry["axes"]) != 1:
+            problems.append(f"{label} = {name!r} is not allowed: needs a sweep with one axis, {name!r} has {len(entry['axes'])}")
+        elif not set(entry["axes"][0]["keys"]) <= known:
+            problems.append(
+                f"{label} = {name!r} is not allowed: its axis sets {entry['axes'][0]['keys']}, not all keys of {h['model']}"
+            )
+    return problems
 
 
 def check_config(config: dict[str, Any]) -> StudyPlan:

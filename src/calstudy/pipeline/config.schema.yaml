@@ -313,6 +313,85 @@ properties:
               propertyNames: {$ref: "#/$defs/identifier"}
               additionalProperties: {$ref: "#/$defs/box_dimension"}
             default: {}
+  hypotheses:
+    description: >-
+      The hypothesis table (issue 9, calstudy.studies.hypotheses): the faithful model, each variant
+      (calstudy.physics.variants; `calstudy variants` lists them) and each pair put through the paper's
+      three signatures at Table 1. The criteria are fixed here before any result is looked at: (S1) the
+      candidate mode (the least stable mode in the band, else the least stable) grows and lies in the
+      band at d/d0 = 1; (S2) along the damping sweep the tracked candidate's σ falls and its frequency
+      moves by less than frequency_tolerance; (S3) along the k_by sweep its σ rises.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      model:
+        description: The hypothesis model.
+        $ref: "#/$defs/model"
+        default: two-roller
+      parameters:
+        description: Overrides on top of models.<model> (default none, i.e. Table 1).
+        $ref: "#/$defs/overrides"
+        default: {}
+      variants:
+        description: >-
+          The variants to test, by name, or "all" (every registered variant; those that do not apply
+          to the model are rows saying so).
+        oneOf:
+          - {const: all}
+          - {type: array, uniqueItems: true, items: {$ref: "#/$defs/variant"}}
+        default: all
+      pairs:
+        description: >-
+          Also every pair of the listed variants that apply to the model (a conflicting pair is a row with its reason).
+        type: boolean
+        default: true
+      combinations:
+        description: >-
+          An explicit list of combinations ("faithful", a variant, or variants joined by "+") that
+          replaces the list made from variants and pairs (e.g. a ci subset); null: made from them.
+        type: [array, "null"]
+        uniqueItems: true
+        minItems: 1
+        items: {type: string, pattern: "^(faithful|[a-z0-9-]+(\\+[a-z0-9-]+)*)$"}
+        default: null
+      band_hz:
+        description: S1's band, the paper's "near 30 Hz".
+        $ref: "#/$defs/band"
+        default: [25.0, 35.0]
+      frequency_tolerance:
+        description: >-
+          S2's "frequency almost unchanged": largest |f/f_Table1 - 1| of the tracked candidate along the damping sweep.
+        type: number
+        exclusiveMinimum: 0
+        default: 0.01
+      trend:
+        description: >-
+          How "σ falls/rises along a sweep" is judged: monotone (no step the wrong way beyond round-off, and the
+          net change beyond round-off) or ends (the net change alone).
+        enum: [monotone, ends]
+        default: monotone
+      damping_sweep:
+        description: >-
+          The 1-D sweep whose axis S2 uses (its axis only, on the hypothesis point); null = figures.figure7.
+        type: [string, "null"]
+        default: null
+      bedding_sweep:
+        description: >-
+          The 1-D sweep whose axis S3 uses; null = figures.figure8.
+        type: [string, "null"]
+        default: null
+      ranking:
+        description: >-
+          How combinations are ordered, key by key: signatures (more of S1-S3 pass), valid (Table 1 in the
+          valid domain), band (candidate frequency nearer the band's centre), growth_rate (larger σ of the
+          candidate). The best is the first-ranked combination passing S1-S3; when none passes, the
+          first-ranked of all is named the closest, with the signatures it misses.
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {enum: [signatures, valid, band, growth_rate]}
+        default: [signatures, valid, band, growth_rate]
 $defs:
   tune:
     description: >-
@@ -361,6 +440,10 @@ $defs:
     pattern: "^[A-Za-z_][A-Za-z0-9_]*$"
   model:
     enum: [single-slip, two-roller, single-stick, two-roller-stick]
+  variant:
+    description: A registered variant (calstudy.physics.variants.VARIANTS; checked by name in calstudy.pipeline.config).
+    type: string
+    pattern: "^[a-z0-9-]+$"
   overrides:
     description: Parameter values by key (SI units); the model checks keys and ranges.
     type: object

@@ -213,6 +213,31 @@ def _damping_summary(a: argparse.Namespace) -> None:
     step.run(datasets=a.datasets, md=a.md, provenance=_prov(a, [*a.datasets, "--md", a.md], None, []))
 
 
+def _hypotheses(a: argparse.Namespace) -> None:
+    config, files = _config(a)
+    step = importlib.import_module("calstudy.pipeline.steps.hypotheses")
+    prov = _prov(a, ["--combination", a.combination, "--output", a.output], config, files)
+    step.run(**step_settings.hypotheses(config, a.combination), output=a.output, provenance=prov)
+
+
+def _hypotheses_merge(a: argparse.Namespace) -> None:
+    config, files = _config(a)
+    step = importlib.import_module("calstudy.pipeline.steps.hypotheses_merge")
+    prov = _prov(a, [*a.datasets, "--nc", a.nc, "--csv", a.csv], config, files)
+    step.run(datasets=a.datasets, **step_settings.hypotheses_merge(config), nc=a.nc, csv_path=a.csv, provenance=prov)
+
+
+def _hypotheses_figure(a: argparse.Namespace) -> None:
+    config, _ = _config(a)
+    step = importlib.import_module("calstudy.pipeline.steps.hypotheses_figure")
+    step.run(dataset=a.dataset, png=a.png, vector=a.vector, **step_settings.figure(config))
+
+
+def _hypotheses_summary(a: argparse.Namespace) -> None:
+    step = importlib.import_module("calstudy.pipeline.steps.hypotheses_summary")
+    step.run(dataset=a.dataset, md=a.md, provenance=_prov(a, ["--dataset", a.dataset, "--md", a.md], None, []))
+
+
 def _report(a: argparse.Namespace) -> None:
     from calstudy.physics.models import MODELS
 
@@ -344,6 +369,22 @@ def add_run_parser(sub: Any) -> None:
     p.add_argument("--png", required=True)
     p = _add(steps, "damping_summary", _damping_summary, "the text of the damping-paradox study", config=False)
     p.add_argument("datasets", nargs="+")
+    p.add_argument("--md", required=True)
+    p = _add(steps, "hypotheses", _hypotheses, "one combination of variants through the paper's three signatures")
+    p.add_argument("--combination", required=True, help="faithful, a variant, or variants joined by + (registry order)")
+    p.add_argument("--output", required=True)
+    p = _add(steps, "hypotheses_merge", _hypotheses_merge, "the hypothesis table (NetCDF and CSV), ranked")
+    p.add_argument("datasets", nargs="+", help="the per-combination datasets results/hypotheses/<combination>.nc")
+    p.add_argument("--nc", required=True)
+    p.add_argument("--csv", required=True)
+    p = _add(
+        steps, "hypotheses_figure", _hypotheses_figure, "Figures 6-8 of the best or closest hypothesis beside the faithful model"
+    )
+    p.add_argument("--dataset", required=True)
+    p.add_argument("--png", required=True)
+    p.add_argument("--vector", required=True)
+    p = _add(steps, "hypotheses_summary", _hypotheses_summary, "the text of the hypothesis table", config=False)
+    p.add_argument("--dataset", required=True)
     p.add_argument("--md", required=True)
     p = _add(steps, "report", _report, "reports/index.html from the stored results (run in the study's directory)")
     p.add_argument("--extra", action="append", default=[], metavar="NAME=PATH", help="an extra section from a file")

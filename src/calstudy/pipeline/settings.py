@@ -21,6 +21,9 @@ __all__ = [
     "damping",
     "figure",
     "grid",
+    "hypotheses",
+    "hypotheses_merge",
+    "hypothesis_combinations",
     "mechanism",
     "nominal",
     "report",
@@ -156,3 +159,47 @@ def report(config: Config) -> dict[str, Any]:
         "claims": config["claims"],
         "descriptions": {name: str(entry.get("description", "")) for name, entry in config["sweeps"].items()},
     }
+
+
+# -- the hypothesis table (issue 9) -------------------------------------------------------------
+
+
+def hypothesis_combinations(config: Config) -> list[str]:
+    """The combinations of the hypothesis table: ``hypotheses.combinations``, else faithful, the variants and their pairs."""
+    from calstudy.physics.variants import VARIANTS
+    from calstudy.studies.hypotheses import combinations
+
+    h = config["hypotheses"]
+    if h.get("combinations"):
+        return list(h["combinations"])
+    names = list(VARIANTS) if h["variants"] == "all" else list(h["variants"])
+    return combinations(h["model"], names, bool(h["pairs"]))
+
+
+def _hypothesis_axis(config: Config, key: str, figure: str) -> dict[str, Any]:
+    from calstudy.studies.sweep import sweep_spec_from_config
+    from calstudy.studies.tuning import resolve_sweep_entry
+
+    name = config["hypotheses"][key] or config["figures"][figure]
+    entry = config["sweeps"][name]
+    base = config["models"].get(entry["model"], {})
+    spec = sweep_spec_from_config(name, resolve_sweep_entry(entry, base, f"sweeps.{name}"), base=base)
+    return {"sweep": name, **spec.axes[0].to_dict()}
+
+
+def hypotheses(config: Config, combination: str) -> dict[str, Any]:
+    """One combination of the hypothesis table: its model and point, the two sweep axes (S2, S3), the criteria."""
+    h = config["hypotheses"]
+    return {
+        "combination": combination,
+        "model": h["model"],
+        "overrides": {**config["models"].get(h["model"], {}), **h["parameters"]},
+        "damping_axis": _hypothesis_axis(config, "damping_sweep", "figure7"),
+        "bedding_axis": _hypothesis_axis(config, "bedding_sweep", "figure8"),
+        "criteria": {k: h[k] for k in ("band_hz", "frequency_tolerance", "trend")},
+    }
+
+
+def hypotheses_merge(config: Config) -> dict[str, Any]:
+    """The ranking that orders the merged table (and names the best or the closest combination)."""
+    return {"ranking": list(config["hypotheses"]["ranking"])}

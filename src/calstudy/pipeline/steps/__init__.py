@@ -34,5 +34,9 @@ STEPS = (
     "damping",
     "damping_figure",
     "damping_summary",
+    "hypotheses",
+    "hypotheses_merge",
+    "hypotheses_figure",
+    "hypotheses_summary",
     "report",
 )

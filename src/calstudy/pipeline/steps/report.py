@@ -41,13 +41,16 @@ from calstudy.presentation.report import (
     validity_html,
 )
 from calstudy.studies.claims import evaluate_claims
+from calstudy.text import hypotheses as hypotheses_text
 from calstudy.text.report import provenance_commands
 
-#: Order of the extra sections (``REPORT_EXTRA_INPUTS``), by key prefix: first the searches in the
-#: valid domain (issue 8), the tuned points, Sec. 2's coincidence and damping (issue 10), the
-#: mechanism, the random scan, then the nonlinear verification and the runs beyond the linear range.
+#: Order of the extra sections (``REPORT_EXTRA_INPUTS``), by key prefix: first what reproduces the
+#: paper's Figures 6-8 (the hypothesis table, issue 9), the searches in the valid domain (issue 8),
+#: the tuned points, Sec. 2's coincidence and damping (issue 10), the mechanism, the random scan,
+#: then the nonlinear verification and the runs beyond the linear range.
 #: A key goes with the first prefix it starts with; keys matching none come last, in their given order.
 SECTION_ORDER: tuple[str, ...] = (
+    "hypotheses",
     "valid",
     "tun",
     "coincidence",
@@ -245,7 +248,10 @@ def run(
     extra_sections = []
     for key, path in ordered_extras(extras).items():
         content = Path(path).read_bytes() if Path(path).suffix in (".png", ".svg") else Path(path).read_text()
-        extra_sections.append((key, extra_section(key, str(path), content, caption=captions_by_name.get(extra_caption(key), ""))))
+        text = captions_by_name.get(extra_caption(key), "")
+        if key.startswith("hypotheses_figure"):
+            text = hypotheses_text.figure_caption(float(figs.get("side_panel_above_hz", 100.0)))
+        extra_sections.append((key, extra_section(key, str(path), content, caption=text)))
     sections += merged_extra_sections(extra_sections)
     sections.append(errata_section(Path(errata).read_text()))
     prov = Provenance(

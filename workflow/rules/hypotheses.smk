@@ -1,0 +1,119 @@
+# Issue 9: the hypothesis table (calstudy.studies.hypotheses). The variant combination is a
+# dimension of the linear stage: one job per combination, results/hypotheses/{combination}.nc,
+# whose inputs are the step's own import closure plus the sources of exactly the variant modules
+# it applies (calstudy.pipeline.sources on calstudy.physics.variants.variant_module), so editing
+# one variant reruns only its combinations (tests/test_hypotheses_dag.py). Then the merge (NetCDF
+# and CSV, ranked), the figure (Figures 6-8 of the best or closest beside the faithful model) and
+# the report section (REPORT_EXTRA_INPUTS).
+
+import re
+
+from calstudy.physics.variants import variant_module
+from calstudy.pipeline.sources import module_sources
+
+HYPOTHESES = settings.hypothesis_combinations(config)
+
+
+wildcard_constraints:
+    combination="|".join(re.escape(c) for c in HYPOTHESES) or "(?!)",
+
+
+def hypothesis_sources(wildcards) -> list[str]:
+    """The step's import closure and the sources of the variant modules the combination applies."""
+    names = [] if wildcards.combination == "faithful" else wildcards.combination.split("+")
+    files = set(step_sources("hypotheses"))
+    for name in names:
+        files.update(display_path(p) for p in module_sources(variant_module(name)))
+    return sorted(files)
+
+
+localrules:
+    hypotheses_summary,
+    hypotheses_figure,
+
+
+rule hypotheses:
+    input:
+        code=hypothesis_sources,
+    output:
+        "results/hypotheses/{combination}.nc",
+    params:
+        settings=lambda wildcards: settings.as_json(settings.hypotheses(config, wildcards.combination)),
+    threads: 1
+    log:
+        "logs/hypotheses/{combination}.log",
+    benchmark:
+        "benchmarks/hypotheses/{combination}.tsv"
+    resources:
+        mem_mb=2000,
+        runtime=30,
+    script:
+        "../scripts/hypotheses.py"
+
+
+rule hypotheses_merge:
+    input:
+        code=step_sources("hypotheses_merge"),
+        datasets=expand("results/hypotheses/{combination}.nc", combination=HYPOTHESES),
+    output:
+        nc="results/hypotheses.nc",
+        csv="reports/hypotheses.csv",
+    params:
+        settings=settings.as_json(settings.hypotheses_merge(config)),
+    threads: 1
+    log:
+        "logs/hypotheses/merge.log",
+    benchmark:
+        "benchmarks/hypotheses/merge.tsv"
+    resources:
+        mem_mb=2000,
+        runtime=10,
+    script:
+        "../scripts/hypotheses_merge.py"
+
+
+rule hypotheses_figure:
+    input:
+        code=step_sources("hypotheses_figure"),
+        dataset="results/hypotheses.nc",
+    output:
+        png="reports/hypotheses.png",
+        vector="reports/hypotheses.svg",
+    params:
+        settings=settings.as_json(settings.figure(config)),
+    threads: 1
+    log:
+        "logs/hypotheses/figure.log",
+    benchmark:
+        "benchmarks/hypotheses/figure.tsv"
+    resources:
+        mem_mb=2000,
+        runtime=10,
+    script:
+        "../scripts/hypotheses_figure.py"
+
+
+rule hypotheses_summary:
+    input:
+        code=step_sources("hypotheses_summary"),
+        dataset="results/hypotheses.nc",
+    output:
+        md="reports/hypotheses.md",
+    threads: 1
+    log:
+        "logs/hypotheses/summary.log",
+    benchmark:
+        "benchmarks/hypotheses/summary.tsv"
+    resources:
+        mem_mb=2000,
+        runtime=10,
+    script:
+        "../scripts/hypotheses_summary.py"
+
+
+REPORT_EXTRA_INPUTS.update(
+    {
+        "hypotheses": "reports/hypotheses.md",
+        "hypotheses_figure": "reports/hypotheses.png",
+    }
+)

@@ -1,0 +1,10 @@
+"""Snakemake's call of step ``hypotheses_figure``; stand-alone: ``calstudy run hypotheses_figure --help``."""
+
+import json
+
+from calstudy.pipeline.provenance import logged
+from calstudy.pipeline.steps import hypotheses_figure
+
+sm = snakemake  # noqa: F821 - set by Snakemake
+with logged(sm.log[0]):
+    hypotheses_figure.run(dataset=sm.input.dataset, png=sm.output.png, vector=sm.output.vector, **json.loads(sm.params.settings))

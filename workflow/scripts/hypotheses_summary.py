@@ -1,0 +1,13 @@
+"""Snakemake's call of step ``hypotheses_summary``; stand-alone: ``calstudy run hypotheses_summary --help``."""
+
+from calstudy.pipeline.provenance import Provenance, logged
+from calstudy.pipeline.steps import hypotheses_summary
+
+sm = snakemake  # noqa: F821 - set by Snakemake
+args = ["--dataset", sm.input.dataset, "--md", sm.output.md]
+with logged(sm.log[0]):
+    hypotheses_summary.run(
+        dataset=sm.input.dataset,
+        md=sm.output.md,
+        provenance=Provenance.from_snakemake(sm, "hypotheses_summary", args, uses_config=False),
+    )

@@ -206,9 +206,7 @@ def test_shapes_and_broadcasting_as_the_numpy_route(name: str) -> None:
     assert_same_forces(_kernel_route(model, sweep, q, qdot[:, :1]), _numpy_route(model, sweep, q, qdot[:, :1]))
     assert_same_forces(_kernel_route(model, sweep, q[:, 0], qdot[:, 0]), _numpy_route(model, sweep, q[:, 0], qdot[:, 0]))
     strided = np.concatenate([q, qdot], axis=-1)  # the integrator's views: not contiguous
-    assert_same_forces(
-        _kernel_route(model, sweep, strided[..., :n], strided[..., n:]), _numpy_route(model, sweep, q, qdot)
-    )
+    assert_same_forces(_kernel_route(model, sweep, strided[..., :n], strided[..., n:]), _numpy_route(model, sweep, q, qdot))
 
 
 @pytest.mark.parametrize("name", list(MODELS))

@@ -1,0 +1,410 @@
+"""Eigen routes of the dynamic variants (issue 9): the free spin and the delayed nip.
+
+:func:`calstudy.numerics.variant_linear.variant_eigenanalysis` hands a model with an
+``eigen_route`` attribute to ``ROUTES[model.eigen_route](model, p)``:
+
+``"free-spin"`` (:func:`free_spin_eigenanalysis`)
+    The model's rotation angle ``θ`` is *cyclic*: its bearing stiffness is zero and no force
+    depends on it, so the first-order pencil of the full state ``[q, θ, q̇, θ̇]`` has an exact
+    zero eigenvalue whose eigenvector is a pure rotation — not a vibration, and a trap for
+    "least stable mode" searches. The route drops the displacement row and column of every
+    cyclic coordinate (found, not assumed: zero bearing stiffness and an exactly zero column of
+    ``∂Q/∂q``) and solves the reduced pencil of ``[q, q̇, θ̇]``; the eigenvectors are mapped back
+    to the full state (``θ = θ̇/λ`` in the right ones, ``0`` in the left ones, which is what the
+    full pencil's eigenvectors are for ``λ ≠ 0``), so that
+    :func:`calstudy.numerics.modal_fit.modal_coordinate` works on full trajectories.
+
+``"delay"`` (:func:`delay_eigenanalysis`)
+    ``B ż = A0 z + A1 z(t - τ)`` (bearings undelayed, the nip's Jacobians delayed): the roots of
+    ``det Δ(λ) = 0``, ``Δ(λ) = λ B - A0 - e^{-λτ} A1``, continued from the quasi-stationary
+    eigenvalues (``τ = 0``) by Newton's method on ``det Δ`` (step ``-1/tr(Δ⁻¹ Δ')``) along a
+    homotopy ``τ_k = k τ/K``. The eigenvectors are the null vectors of ``Δ(λ)``; the left ones
+    are scaled so that ``yᴴ Δ'(λ) x = 1`` (``Δ' = B + τ e^{-λτ} A1``, which is ``B`` at ``τ = 0``),
+    and ``κ = ‖y‖ ‖x‖ / |yᴴ Δ' x|`` is the condition number of a simple root of the nonlinear
+    eigenproblem. A delay equation has infinitely many roots: the continued ones are those that
+    exist at ``τ = 0``; :func:`delay_collocation_eigenvalues` (Chebyshev collocation of the
+    infinitesimal generator, an independent route) finds the rightmost roots of all, and the
+    route records in :attr:`DelayEigenanalysis.untracked_growth_rate` the largest ``Re λ`` of
+    the collocation roots that are not continued ones (polished by Newton).
+
+Both routes differentiate the nip forces with :func:`calstudy.numerics.linearization.nip_jacobians`
+(the edge handling at a sticking point inside the nip included).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg
+
+from calstudy.numerics.eigen import Eigenanalysis
+from calstudy.numerics.linearization import LinearSystem, linearize
+from calstudy.physics.models import NipModel
+from calstudy.physics.parameters import Parameters
+
+__all__ = [
+    "COLLOCATION_NODES",
+    "ROUTES",
+    "DelayEigenanalysis",
+    "DelaySystem",
+    "delay_collocation_eigenvalues",
+    "delay_eigenanalysis",
+    "delay_modal_coordinate",
+    "delay_system",
+    "free_spin_eigenanalysis",
+]
+
+#: Chebyshev nodes of the collocation route (per delay interval), at least.
+COLLOCATION_NODES = 24
+#: Newton's relative step below which a root counts as converged.
+NEWTON_TOLERANCE = 1e-13
+
+
+@dataclass(frozen=True)
+class DelaySystem:
+    """The linearised (delay) system in reduced first-order form ``B ż = A0 z + A1 z(t - τ)``.
+
+    ``z = [q_kept, q̇]``: the displacements of the non-cyclic coordinates (``kept``) and every
+    velocity. ``A0`` holds the bearings, ``A1`` the nip's Jacobians; the quasi-stationary
+    system is ``B ż = (A0 + A1) z``. Shapes ``p.shape + (m, m)``.
+    """
+
+    A0: np.ndarray
+    A1: np.ndarray
+    B: np.ndarray
+    tau: np.ndarray
+    kept: tuple[int, ...]
+    system: LinearSystem
+
+    @property
+    def size(self) -> int:
+        """``m``, the reduced state's length."""
+        return self.B.shape[-1]
+
+    def characteristic(self, lam: np.ndarray, tau: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """``Δ(λ)`` and ``Δ'(λ)`` for ``lam`` of shape ``p.shape + (k,)``: ``(..., k, m, m)``."""
+        tau = self.tau if tau is None else tau
+        lam = np.asarray(lam, dtype=complex)[..., None, None]
+        e = np.exp(-lam * np.asarray(tau)[..., None, None, None])
+        a0, a1, b = (x[..., None, :, :] for x in (self.A0, self.A1, self.B))
+        return lam * b - a0 - e * a1, b + np.asarray(tau)[..., None, None, None] * e * a1
+
+
+def delay_system(model: NipModel, p: Parameters, delay: np.ndarray | float | None = None) -> DelaySystem:
+    """The reduced first-order matrices of ``model`` at ``p`` (``delay``: default ``model.delay(p)``, else 0)."""
+    system = linearize(model, p)
+    n = len(model.dofs)
+    kb = model.bearing_stiffness(p)
+    db = model.bearing_damping(p)
+    jq = kb - system.stiffness  # ∂Q/∂q
+    jqd = db - system.D  # ∂Q/∂q̇
+    cyclic = [
+        j for j in range(n) if np.all(kb[..., :, j] == 0.0) and np.all(jq[..., :, j] == 0.0) and np.all(kb[..., j, :] == 0.0)
+    ]
+    kept = tuple(j for j in range(n) if j not in cyclic)
+    k = len(kept)
+    shape = system.shape
+    zero = np.zeros((*shape, k, k))
+    sel = np.zeros((*shape, k, n))
+    sel[..., np.arange(k), list(kept)] = 1.0
+    a0 = np.concatenate([np.concatenate([zero, sel], axis=-1), np.concatenate([-kb[..., :, kept], -db], axis=-1)], axis=-2)
+    a1 = np.concatenate([np.zeros((*shape, k, k + n)), np.concatenate([jq[..., :, kept], jqd], axis=-1)], axis=-2)
+    b = np.zeros((*shape, k + n, k + n))
+    b[..., np.arange(k), np.arange(k)] = 1.0
+    b[..., k:, k:] = system.M
+    if delay is None:
+        delay = getattr(model, "delay", lambda _p: 0.0)(p)
+    tau = np.broadcast_to(np.asarray(delay, dtype=float), shape)
+    return DelaySystem(A0=a0, A1=a1, B=b, tau=tau, kept=kept, system=system)
+
+
+def _scaling(ds: DelaySystem) -> tuple[np.ndarray, np.ndarray]:
+    """Row and column scalings ``L``, ``R`` (as :mod:`calstudy.numerics.eigen`): ``v = q̇/ω``, rows by ``ω``, ``ω² m``."""
+    n = len(ds.system.dofs)
+    k = len(ds.kept)
+    m = np.trace(ds.system.M, axis1=-2, axis2=-1) / n
+    stiff = np.abs(np.trace(ds.system.stiffness, axis1=-2, axis2=-1))
+    omega = np.sqrt(np.where(stiff > 0, stiff, m) / (m * n))
+    col = np.concatenate([np.ones((*omega.shape, k)), np.repeat(omega[..., None], n, -1)], axis=-1)
+    row = np.concatenate([np.repeat((1.0 / omega)[..., None], k, -1), np.repeat((1.0 / (omega**2 * m))[..., None], n, -1)], -1)
+    return row, col
+
+
+def _order(lam: np.ndarray) -> np.ndarray:
+    """Representatives first (``Im λ > 0``, then the larger half of the real ones, rounded up), then partners."""
+    real = lam.imag == 0.0
+    re_key = np.where(real, -lam.real, np.inf)
+    rank = np.argsort(np.argsort(re_key, axis=-1), axis=-1)
+    n_real = real.sum(axis=-1, keepdims=True)
+    representative = (lam.imag > 0) | (real & (rank < (n_real + 1) // 2))
+    return np.lexsort((lam.real, np.abs(lam.imag), (~representative).astype(float)), axis=-1)
+
+
+def _finish(
+    ds: DelaySystem, lam: np.ndarray, right: np.ndarray, left: np.ndarray, derivative: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Order, map to the full state, normalise (see the module docstring) and wrap as :class:`Eigenanalysis`."""
+    order = _order(lam)
+    lam = np.take_along_axis(lam, order, -1)
+    right = np.take_along_axis(right, order[..., None, :], -1)
+    left = np.take_along_axis(left, order[..., None, :], -1)
+    derivative = np.take_along_axis(derivative, order[..., None, None], -3)
+    n = len(ds.system.dofs)
+    kept = list(ds.kept)
+    k = len(kept)
+    shape = lam.shape[:-1]
+    full_r = np.zeros((*shape, 2 * n, lam.shape[-1]), dtype=complex)
+    full_l = np.zeros_like(full_r)
+    full_r[..., kept, :] = right[..., :k, :]
+    full_r[..., n:, :] = right[..., k:, :]
+    full_l[..., kept, :] = left[..., :k, :]
+    full_l[..., n:, :] = left[..., k:, :]
+    cyclic = [j for j in range(n) if j not in kept]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for j in cyclic:  # θ = θ̇/λ
+            full_r[..., j, :] = right[..., k + j, :] / lam
+    scale = np.linalg.norm(full_r, axis=-2, keepdims=True)
+    full_r, right = full_r / scale, right / scale
+    idx = np.argmax(np.abs(full_r[..., :n, :]), axis=-2)[..., None, :]
+    pivot = np.take_along_axis(full_r, idx, axis=-2)
+    phase = np.abs(pivot) / pivot
+    full_r, right = full_r * phase, right * phase
+    dx = np.einsum("...kij,...jk->...ik", derivative, right)  # Δ'(λ_k) x_k
+    ydx = np.sum(np.conj(left) * dx, axis=-2)
+    cond = np.linalg.norm(left, axis=-2) * np.linalg.norm(right, axis=-2) / np.abs(ydx)
+    full_l = full_l / np.conj(ydx)[..., None, :]
+    return lam, full_r, full_l, cond
+
+
+def _pencil_roots(ds: DelaySystem) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Quasi-stationary eigenvalues of the reduced pencil ``((A0 + A1), B)``, with right and left vectors."""
+    row, col = _scaling(ds)
+    a = row[..., :, None] * (ds.A0 + ds.A1) * col[..., None, :]
+    b = row[..., :, None] * ds.B * col[..., None, :]
+    lam, left, right = scipy.linalg.eig(a, b, left=True, right=True)
+    return lam, col[..., :, None] * right, row[..., :, None] * left
+
+
+def free_spin_eigenanalysis(model: NipModel, p: Parameters) -> Eigenanalysis:
+    """Eigenvalues of a model with cyclic coordinates, without their spurious zero eigenvalues.
+
+    ``2N - c`` eigenvalues for ``N`` degrees of freedom of which ``c`` are cyclic (the free
+    roller's angle); one representative per mode first (:attr:`Eigenanalysis.representatives`:
+    the ``N`` first, the spin's real eigenvalue among them), then the partners. The eigenvectors
+    live in the full state ``[q, q̇]`` of ``model.dofs``.
+    """
+    ds = delay_system(model, p, delay=0.0)
+    lam, right, left = _pencil_roots(ds)
+    derivative = np.broadcast_to(ds.B[..., None, :, :], (*lam.shape, ds.size, ds.size))
+    lam, full_r, full_l, cond = _finish(ds, lam, right, left, derivative)
+    return Eigenanalysis(eigenvalues=lam, right=full_r, left=full_l, condition=cond, system=ds.system)
+
+
+@dataclass(frozen=True)
+class DelayEigenanalysis(Eigenanalysis):
+    """:class:`Eigenanalysis` of a delayed system, with what the continued roots may miss.
+
+    Attributes
+    ----------
+    delay
+        ``τ`` (s).
+    quasi_stationary
+        The eigenvalues at ``τ = 0`` each root was continued from (same order).
+    untracked_growth_rate
+        Largest ``Re λ`` among the collocation route's roots that are not continued ones
+        (``-inf``: none found in the resolved part of the spectrum); a value above the largest
+        growth rate of :attr:`eigenvalues` means the least stable root is one of those.
+    untracked_eigenvalue
+        That root (Newton-polished), ``nan`` if none.
+    bearing_stiffness, bearing_damping
+        ``K_b``, ``D_b`` (the undelayed part; ``system`` holds the quasi-stationary matrices).
+    """
+
+    delay: np.ndarray = np.nan
+    quasi_stationary: np.ndarray | None = None
+    untracked_growth_rate: np.ndarray = -np.inf
+    untracked_eigenvalue: np.ndarray = np.nan
+    bearing_stiffness: np.ndarray | None = None
+    bearing_damping: np.ndarray | None = None
+
+
+def _newton(ds: DelaySystem, lam: np.ndarray, tau: np.ndarray, iterations: int = 40) -> np.ndarray:
+    """Newton's method on ``det Δ(λ)``: ``λ ← λ - 1/tr(Δ⁻¹ Δ')`` for every root (``(..., k)``)."""
+    row, col = _scaling(ds)
+    lam = np.array(lam, dtype=complex)
+    for _ in range(iterations):
+        d, dd = ds.characteristic(lam, tau)
+        d = row[..., None, :, None] * d * col[..., None, None, :]
+        dd = row[..., None, :, None] * dd * col[..., None, None, :]
+        step = -1.0 / np.trace(np.linalg.solve(d, dd), axis1=-2, axis2=-1)
+        lam = lam + step
+        if np.all(np.abs(step) <= NEWTON_TOLERANCE * np.maximum(np.abs(lam), 1.0)):
+            return lam
+    raise RuntimeError(f"delay route: Newton did not converge (last relative step {np.max(np.abs(step) / np.abs(lam)):.2g})")
+
+
+def _null_vectors(ds: DelaySystem, lam: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Right and left null vectors of ``Δ(λ_k)`` (columns) and ``Δ'(λ_k)``, ``(..., m, k)`` and ``(..., k, m, m)``."""
+    row, col = _scaling(ds)
+    d, dd = ds.characteristic(lam)
+    u, _, vh = np.linalg.svd(row[..., None, :, None] * d * col[..., None, None, :])
+    right = col[..., :, None] * np.swapaxes(np.conj(vh[..., -1, :]), -1, -2)
+    left = row[..., :, None] * np.swapaxes(u[..., :, -1], -1, -2)
+    return right, left, dd
+
+
+def delay_eigenanalysis(model: NipModel, p: Parameters, *, collocation_nodes: int = COLLOCATION_NODES) -> DelayEigenanalysis:
+    """Roots of the delayed characteristic equation continued from the quasi-stationary ones.
+
+    See the module docstring. The homotopy uses ``K = 8 + ⌈16 max|λ0| τ⌉`` steps in ``τ``;
+    Newton's method must converge at every one.
+    """
+    ds = delay_system(model, p)
+    lam0, _, _ = _pencil_roots(ds)
+    tau = ds.tau
+    steps = 8 + int(np.ceil(16.0 * float(np.max(np.abs(lam0) * tau[..., None])))) if np.any(tau > 0) else 0
+    lam = np.array(lam0)
+    for k in range(1, steps + 1):
+        lam = _newton(ds, lam, tau * (k / steps))
+    right, left, dd = _null_vectors(ds, lam)
+    lam_o, full_r, full_l, cond = _finish(ds, lam, right, left, dd)
+    lam0_o = np.take_along_axis(lam0, _order(lam), -1)
+    untracked = np.full(ds.tau.shape, -np.inf)
+    untracked_lam = np.full(ds.tau.shape, np.nan, dtype=complex)
+    if np.any(tau > 0):
+        for idx in np.ndindex(ds.tau.shape):
+            extra = _untracked(ds, idx, lam[idx], collocation_nodes)
+            if extra is not None:
+                untracked[idx], untracked_lam[idx] = extra.real, extra
+    return DelayEigenanalysis(
+        eigenvalues=lam_o,
+        right=full_r,
+        left=full_l,
+        condition=cond,
+        system=ds.system,
+        delay=np.asarray(tau),
+        quasi_stationary=lam0_o,
+        untracked_growth_rate=untracked if untracked.shape else float(untracked),
+        untracked_eigenvalue=untracked_lam if untracked_lam.shape else complex(untracked_lam),
+        bearing_stiffness=model.bearing_stiffness(p),
+        bearing_damping=model.bearing_damping(p),
+    )
+
+
+def _point(ds: DelaySystem, idx: tuple[int, ...]) -> DelaySystem:
+    sub = ds.system
+    if idx:
+        sub = LinearSystem(
+            model=sub.model,
+            dofs=sub.dofs,
+            M=sub.M[idx],
+            D=sub.D[idx],
+            K=sub.K[idx],
+            N=sub.N[idx],
+            jacobian_error=sub.jacobian_error[idx],
+            parameters=sub.parameters,
+        )
+    return DelaySystem(A0=ds.A0[idx], A1=ds.A1[idx], B=ds.B[idx], tau=ds.tau[idx], kept=ds.kept, system=sub)
+
+
+def _untracked(ds: DelaySystem, idx: tuple[int, ...], tracked: np.ndarray, nodes: int) -> complex | None:
+    """The rightmost collocation root (polished) that is none of the ``tracked`` ones, or ``None``."""
+    one = _point(ds, idx)
+    roots = _collocation(one, nodes)
+    tol = 1e-6 * np.maximum(np.abs(roots), 1.0)
+    new = roots[np.all(np.abs(roots[:, None] - tracked[None, :]) > tol[:, None], axis=1)]
+    # keep the resolved part of the spectrum: |λ| τ within the nodes' reach
+    new = new[np.abs(new) * float(one.tau) < 0.5 * nodes]
+    if new.size == 0:
+        return None
+    best = new[np.argmax(new.real)]
+    try:
+        polished = complex(_newton(one, np.array([best]), one.tau)[0])
+    except RuntimeError:
+        return complex(best)
+    return polished if np.all(np.abs(polished - tracked) > 1e-8 * abs(polished)) else None
+
+
+def _chebyshev(nodes: int) -> tuple[np.ndarray, np.ndarray]:
+    """Chebyshev points ``x_j = cos(jπ/N)`` and their differentiation matrix (Trefethen, *Spectral Methods*, cheb)."""
+    x = np.cos(np.pi * np.arange(nodes + 1) / nodes)
+    c = np.hstack([2.0, np.ones(nodes - 1), 2.0]) * (-1.0) ** np.arange(nodes + 1)
+    dx = x[:, None] - x[None, :]
+    d = np.outer(c, 1.0 / c) / (dx + np.eye(nodes + 1))
+    return x, d - np.diag(np.sum(d, axis=1))
+
+
+def _collocation(ds: DelaySystem, nodes: int) -> np.ndarray:
+    """Eigenvalues of the collocated infinitesimal generator (one parameter point)."""
+    tau = float(ds.tau)
+    row, col = _scaling(ds)
+    b = row[:, None] * ds.B * col[None, :]
+    a0 = np.linalg.solve(b, row[:, None] * ds.A0 * col[None, :])
+    a1 = np.linalg.solve(b, row[:, None] * ds.A1 * col[None, :])
+    m = ds.size
+    _, d = _chebyshev(nodes)
+    gen = np.kron(d * (2.0 / tau), np.eye(m))  # θ_j = τ (x_j - 1)/2, d/dθ = (2/τ) d/dx
+    gen[:m, :] = 0.0
+    gen[:m, :m] = a0
+    gen[:m, -m:] = a1
+    return np.linalg.eigvals(gen)
+
+
+def delay_collocation_eigenvalues(model: NipModel, p: Parameters, nodes: int = COLLOCATION_NODES) -> np.ndarray:
+    """Rightmost roots of the delayed characteristic equation by Chebyshev collocation (one point).
+
+    The independent route: the history ``z(t + θ)``, ``-τ ≤ θ ≤ 0``, is collocated at
+    ``nodes + 1`` Chebyshev points; the generator ``d/dθ`` with the boundary row
+    ``B ż(t) = A0 z(t) + A1 z(t - τ)`` has eigenvalues that converge spectrally to the roots with
+    ``|λ| τ`` well below ``nodes`` (Breda, Maset & Vermiglio, SIAM J. Sci. Comput. 27, 2005).
+    Sorted by decreasing real part.
+    """
+    ds = delay_system(model, p)
+    if ds.tau.shape:
+        raise ValueError("delay_collocation_eigenvalues needs a single parameter point")
+    if not float(ds.tau) > 0.0:
+        raise ValueError(f"delay = {float(ds.tau)} is not allowed: the collocation route needs a delay > 0")
+    roots = _collocation(ds, nodes)
+    return roots[np.argsort(-roots.real)]
+
+
+def delay_modal_coordinate(eig: Eigenanalysis, mode: int, t: np.ndarray, q: np.ndarray, qdot: np.ndarray) -> np.ndarray:
+    """Modal coordinate of a delayed system: the spectral projection with its history term.
+
+    ``η(t) = yᴴ [B z(t) + ∫_{-τ}^0 e^{-λ(θ + τ)} A1 z(t + θ) dθ]`` (Hale's bilinear form) with the
+    left vector ``y`` scaled to ``yᴴ Δ'(λ) x = 1``: ``η = e^{λt}`` along the mode, and the other
+    roots drop out. ``q``, ``qdot`` are ``(time, N)`` on the uniform grid ``t``; the integral is
+    taken by the trapezoidal rule on that grid, so ``τ`` must be a multiple of the grid step.
+    Returns ``η`` at the samples with a full history (``t >= t[0] + τ``) and those times.
+    """
+    if not isinstance(eig, DelayEigenanalysis):
+        raise TypeError("delay_modal_coordinate needs the DelayEigenanalysis of the delay route")
+    system = eig.system
+    n = len(system.dofs)
+    tau = float(eig.delay)
+    lam = complex(eig.eigenvalues[mode])
+    y = np.asarray(eig.left)[:, mode]
+    h = float(t[1] - t[0])
+    lag = round(tau / h)
+    if lag and abs(lag * h - tau) > 1e-9 * tau:
+        raise ValueError(f"delay {tau} is not a multiple of the grid step {h}")
+    z = np.concatenate([np.asarray(q, float), np.asarray(qdot, float)], axis=-1)
+    # full-state B and A1 (the nip's Jacobians in the velocity rows)
+    jq = (eig.bearing_stiffness - system.stiffness, eig.bearing_damping - system.D)  # ∂Q/∂q, ∂Q/∂q̇
+    bz = np.concatenate([z[:, :n], z[:, n:] @ system.M.T], axis=-1)
+    a1z = np.concatenate([np.zeros((len(t), n)), z[:, :n] @ jq[0].T + z[:, n:] @ jq[1].T], axis=-1)
+    weights = np.exp(-lam * (np.arange(-lag, 1) * h + tau)) * h
+    weights[[0, -1]] *= 0.5
+    out = []
+    for i in range(lag, len(t)):
+        hist = weights @ a1z[i - lag : i + 1]
+        out.append(np.conj(y) @ (bz[i] + hist))
+    return np.asarray(out), np.asarray(t[lag:])
+
+
+ROUTES: dict[str, Callable[[NipModel, Parameters], Eigenanalysis]] = {
+    "free-spin": free_spin_eigenanalysis,
+    "delay": delay_eigenanalysis,
+}

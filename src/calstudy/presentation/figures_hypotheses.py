@@ -67,8 +67,8 @@ def hypotheses_figure(ds: xr.Dataset, *, side_panel_above_hz: float = 100.0) -> 
         raise ValueError(f"combination {FAITHFUL!r} is missing from the hypotheses dataset (combinations: {', '.join(names)})")
     other = chosen(ds)
     columns = [FAITHFUL] + ([other] if other and other != FAITHFUL else [])
-    fig = style.new_figure((5.2 * len(columns), 10.5))
-    grid = fig.add_gridspec(3, len(columns), hspace=0.45, wspace=0.3)
+    fig = style.new_figure((5.2 * len(columns), 9.0))
+    grid = fig.add_gridspec(3, len(columns))
     for col, combination in enumerate(columns):
         _column(fig, grid, col, ds, combination, side_panel_above_hz)
     fig.suptitle(figure_title(columns[-1]).replace("`", ""), fontsize=style.LARGE_TITLE_SIZE)

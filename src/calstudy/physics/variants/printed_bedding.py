@@ -12,8 +12,9 @@ with ``h0`` the parameter (the steady state's thickness at the narrowest point).
 the narrowest point in the steady state and is a tension (``<= 0``) pulling the rollers together
 over the rest of the nip, jumping to ``-k_by (h1 - h0)`` at the entry. The prestress
 ``F_0 = -Q(0, 0)`` (computed, as in every model) keeps ``q = 0`` a steady state. The faithful law
-is ``k_by (h1 - h)``; the two sum to ``k_by (h1 - h0)`` at every point of the nip, so the normal
-resultants satisfy ``P_printed + P_faithful = k_by (h1 - h0) s_hat`` at any state (tested), and
+is ``k_by (h1 - h)``; the faithful minus the printed load is ``k_by (h1 - h0)`` at every point of the
+nip, so the normal resultants satisfy ``P_faithful - P_printed = k_by (h1 - h0) s_hat`` at any state
+(tested), and
 ``∂P/∂h_min = -k_by s_hat + k_by (h1 - h0) / h'(s_hat)`` (the jump at the moving entry) — about
 half the faithful ``-k_by s_hat`` (tested against the numerical derivative).
 """

@@ -51,8 +51,8 @@ def test_the_table_and_the_conclusion_when_none_passes(fake_variant):  # noqa: F
     made = [r for r in hypothesis_rows(merged) if r["made"]]
     n = {k: sum(r[k] for r in made) for k in ("s1", "s2", "s3", "passes")}
     assert (
-        f"2 of 3 combinations could be made; {n['s1']} pass S1, {n['s2']} pass S2, {n['s3']} pass S3, {n['passes']} pass all three."
-        in md
+        f"2 of 3 combinations could be made; {n['s1']} pass S1, {n['s2']} pass S2, {n['s3']} pass S3, "
+        f"{n['passes']} pass all three." in md
     )
     assert md.endswith("Regenerate: `x`\n")
     rows = {r["combination"]: r for r in hypothesis_rows(merged)}

@@ -423,9 +423,7 @@ class FormulatedTwoRollerStick(Formulated, TwoRollerStick):
         p, q, qdot = _prepare(self, p, q, qdot)
         nip, sa, ca, s_lo, s_hi, comp = self._geometry2(p, q)
         faces = self._stick_faces(p, (p.r1, p.r2), self.spins(p), sa, ca, s_lo, s_hi, comp, nodes)
-        return FormulatedNipState(
-            nip.in_contact, nip.h_min, s_hi, sa, faces, s_exit=s_lo, margins=np.zeros((*np.shape(s_hi), 0))
-        )
+        return FormulatedNipState(nip.in_contact, nip.h_min, s_hi, sa, faces, s_exit=s_lo, margins=np.zeros((*np.shape(s_hi), 0)))
 
 
 class FormulatedSingleSlip(Formulated, SingleSlip):
@@ -451,9 +449,7 @@ class FormulatedSingleStick(Formulated, SingleStick):
         p, q, qdot = _prepare(self, p, q, qdot)
         nip, sa, ca, s_lo, s_hi, comp = self._geometry1(p, q)
         faces = self._stick_faces(p, (p.r, None), self.spins(p), sa, ca, s_lo, s_hi, comp, nodes)
-        return FormulatedNipState(
-            nip.in_contact, nip.h_min, s_hi, sa, faces, s_exit=s_lo, margins=np.zeros((*np.shape(s_hi), 0))
-        )
+        return FormulatedNipState(nip.in_contact, nip.h_min, s_hi, sa, faces, s_exit=s_lo, margins=np.zeros((*np.shape(s_hi), 0)))
 
 
 _FAMILY: dict[str, type[Formulated]] = {

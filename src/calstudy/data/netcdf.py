@@ -18,11 +18,12 @@ stop before any job starts and Snakemake deletes nothing.
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import json
 import os
 import sys
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Iterator, Mapping
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 from typing import Any
@@ -42,6 +43,7 @@ __all__ = [
     "config_sha256",
     "damage",
     "damaged_datasets",
+    "open_dataset",
     "package_versions",
     "read_dataset",
     "write_dataset",
@@ -190,6 +192,18 @@ def damaged_datasets(paths: Iterable[str | os.PathLike[str]]) -> list[str]:
     return found
 
 
+def _checked(path: str | os.PathLike[str]) -> None:
+    if not Path(path).is_file():
+        raise FileNotFoundError(f"no dataset at {path}")
+    why = damage(path)
+    if why is not None:
+        raise DamagedDatasetError(f"damaged dataset {path}: {why}; {REMEDY}")
+
+
+#: Errors of netCDF4/HDF5 about the inside of a file.
+_READ_ERRORS = (OSError, RuntimeError, ValueError, KeyError)
+
+
 def read_dataset(path: str | os.PathLike[str]) -> xr.Dataset:
     """Read a dataset fully into memory (the file is closed on return).
 
@@ -202,15 +216,40 @@ def read_dataset(path: str | os.PathLike[str]) -> xr.Dataset:
     DamagedDatasetError
         The file is truncated or not a NetCDF4 dataset (the message names it and what to do).
     """
-    if not Path(path).is_file():
-        raise FileNotFoundError(f"no dataset at {path}")
-    why = damage(path)
-    if why is not None:
-        raise DamagedDatasetError(f"damaged dataset {path}: {why}; {REMEDY}")
+    _checked(path)
     try:
         with xr.open_dataset(path, engine="netcdf4") as ds:
             out = ds.load()
-    except (OSError, RuntimeError, ValueError, KeyError) as exc:  # netCDF4/HDF5 errors inside the file
+    except _READ_ERRORS as exc:  # netCDF4/HDF5 errors inside the file
         raise DamagedDatasetError(f"damaged dataset {path}: cannot be read as NetCDF4 ({exc}); {REMEDY}") from exc
     out.encoding["source"] = str(path)
     return out
+
+
+@contextlib.contextmanager
+def open_dataset(path: str | os.PathLike[str]) -> Iterator[xr.Dataset]:
+    """The dataset at ``path`` opened lazily: a variable is read from the file when its values are used.
+
+    For large datasets of which a step needs a part (the rows of a grid that one chunk
+    computes, the variables a figure draws); the file is closed when the ``with`` block ends
+    (load what must outlive it with ``.load()`` or ``.values``). Same checks and errors as
+    :func:`read_dataset`; ``ds.encoding["source"]`` is the path.
+
+    >>> import tempfile, pathlib
+    >>> path = pathlib.Path(tempfile.mkdtemp()) / "x.nc"
+    >>> _ = write_dataset(xr.Dataset({"a": ("i", np.arange(3.0), {"units": "1", "long_name": "a"})},
+    ...                  coords={"i": ("i", np.arange(3), {"units": "1", "long_name": "i"})}), path, config_hash="", history="")
+    >>> with open_dataset(path) as ds:
+    ...     float(ds["a"][2])
+    2.0
+    """
+    _checked(path)
+    try:
+        ds = xr.open_dataset(path, engine="netcdf4")
+    except _READ_ERRORS as exc:
+        raise DamagedDatasetError(f"damaged dataset {path}: cannot be read as NetCDF4 ({exc}); {REMEDY}") from exc
+    ds.encoding["source"] = str(path)
+    try:
+        yield ds
+    finally:
+        ds.close()

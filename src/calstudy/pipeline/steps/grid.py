@@ -11,6 +11,7 @@ from collections.abc import Mapping
 from typing import Any
 
 from calstudy.data.netcdf import write_dataset
+from calstudy.physics.parameters import ParameterError
 from calstudy.pipeline.provenance import Provenance
 from calstudy.studies.sweep import grid_dataset, sweep_spec_from_config
 
@@ -30,8 +31,12 @@ def run(*, sweep: str, settings: Mapping[str, Any], output: str, provenance: Pro
         Written into the dataset's attributes.
     """
     entry, base = settings["entry"], settings["base"]
-    spec = sweep_spec_from_config(sweep, entry, base=base)
-    ds = grid_dataset(spec)
+    spec = sweep_spec_from_config(sweep, entry, base=base, check_points=False)
+    try:
+        ds = grid_dataset(spec)  # evaluates, and so checks, every point once
+    except ParameterError:
+        sweep_spec_from_config(sweep, entry, base=base)  # raises the error with its config location
+        raise
     ds.attrs["sweep_config"] = json.dumps({"entry": entry, "base": base}, sort_keys=True)
     write_dataset(ds, output, config_hash=provenance.config_sha256, history=provenance.history())
     print(f"{output}: sweep {sweep!r}, model {spec.model}, grid {spec.shape}")

@@ -6,14 +6,15 @@ large sweep spreads over cluster jobs); step ``linear`` merges them.
 
 from __future__ import annotations
 
-from calstudy.data.netcdf import read_dataset, write_dataset
+from calstudy.data.netcdf import open_dataset, write_dataset
 from calstudy.pipeline.provenance import Provenance
 from calstudy.studies.sweep import linear_chunk
 
 
 def run(*, grid: str, index: int, count: int, output: str, provenance: Provenance) -> None:
     """Eigenanalysis (Eq. (23)) of chunk ``index`` of ``count`` of the grid in ``grid``; write it to ``output``."""
-    g = read_dataset(grid)
-    ds = linear_chunk(g, index=index, count=count)
-    write_dataset(ds, output, config_hash=provenance.config_sha256 or g.attrs["config_sha256"], history=provenance.history())
+    with open_dataset(grid) as g:  # only this chunk's rows are read
+        ds = linear_chunk(g, index=index, count=count)
+        config_hash = provenance.config_sha256 or g.attrs["config_sha256"]
+    write_dataset(ds, output, config_hash=config_hash, history=provenance.history())
     print(f"{output}: chunk {index}/{count}, {ds.sizes['point']} points")

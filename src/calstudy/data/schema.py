@@ -381,14 +381,9 @@ DATASETS: dict[str, dict[str, Variable]] = {
         _v("mode_shape_real", ("point", "mode", "dof"), "1", "mode shape, real part"),
         _v("mode_shape_imag", ("point", "mode", "dof"), "1", "mode shape, imaginary part"),
         _v("premise_margin", ("point", "premise"), "1", _MARGIN + " at the steady state", "margin"),
-        # a stability map's chunk (two axes): modes tracked within each row, shapes at the anchors only
-        _v("mode_valid", ("point", "mode"), "1", _MODE_VALID),
-        _v("anchor_shape_real", ("anchor", "mode", "dof"), "1", _SHAPE_RE + " at an anchor point"),
-        _v("anchor_shape_imag", ("anchor", "mode", "dof"), "1", _SHAPE_IM + " at an anchor point"),
-        _v("anchor", ("anchor",), "1", "flat grid index of an anchor (a row's first point, the reference point)"),
         _PREMISE,
         _v("point", ("point",), "1", "flat grid index"),
-        _v("mode", ("mode",), "1", "eigenvalue index (LAPACK order, Im λ >= 0; a map's chunk: see mode_tracking)"),
+        _v("mode", ("mode",), "1", "eigenvalue index (LAPACK order, Im λ >= 0)"),
         _DOF,
     ),
     "linear": _kind(
@@ -753,6 +748,7 @@ DATASETS["hypotheses"] = _kind(
     _v("damping_trend", _C, "1", "1 if the tracked candidate's σ falls along the damping sweep (the configured trend)"),
     _v("bedding_growth_rate_change", _C, "1/s", "σ of the tracked candidate at the k_by sweep's last point minus its first"),
     _v("bedding_trend", _C, "1", "1 if the tracked candidate's σ rises along the k_by sweep (the configured trend)"),
+    _v("failed_points", _C, "1", "sweep points (damping and k_by) where the model's eigen route failed (NaN there)"),
     _v("s1", _C, "1", "S1: the candidate lies in the band and grows (σ above round-off) at Table 1"),
     _v("s2", _C, "1", "S2: along the damping sweep its σ falls and its frequency moves by less than the tolerance"),
     _v("s3", _C, "1", "S3: along the k_by sweep its σ rises"),

@@ -17,6 +17,10 @@ Each is put through the paper's three signatures, with criteria fixed in config
   1 %) of its Table 1 value at every point (Figure 7: "the frequency is almost unchanged");
 * **S3** — along the k_by sweep of Figure 8 the tracked candidate's σ rises.
 
+A model with its own eigen route (the transit-time delay, solved by Newton's method) is
+evaluated point by point; a sweep point where the route fails is NaN, counted in
+``failed_points``, and a trend over a sweep with such a point does not hold.
+
 "Falling"/"rising" (``trend``): ``monotone`` — no step goes the wrong way by more than the
 round-off bound of its two points, and the net change from the first to the last point has
 the stated sign beyond round-off; ``ends`` — the net change alone. Every evaluation goes
@@ -192,21 +196,36 @@ def _along(model: NipModel, base: Parameters, overrides: Mapping[str, float], ax
     for key in axis.keys:
         swept[key] = float(base[key]) * values if axis.relative else values
     if getattr(model, "eigen_route", None) is None:
-        return _modes(variant_eigenanalysis(model, model.parameters(swept)))
-    # a model with its own eigen route (e.g. a delay): point by point
-    rows = [
-        _modes(variant_eigenanalysis(model, model.parameters({k: (v[i] if np.ndim(v) else v) for k, v in swept.items()})))
-        for i in range(values.size)
-    ]
-    return tuple(np.stack(parts) for parts in zip(*rows, strict=True))
+        lam, cond, shapes = _modes(variant_eigenanalysis(model, model.parameters(swept)))
+        return lam, cond, shapes, np.ones(values.size, bool)
+    # a model with its own eigen route (e.g. a delay, solved by Newton's method): point by point; a
+    # point where the route fails (singular Newton step, no convergence) is NaN and counted
+    rows, ok = [], np.ones(values.size, bool)
+    for i in range(values.size):
+        p = model.parameters({k: (v[i] if np.ndim(v) else v) for k, v in swept.items()})
+        try:
+            rows.append(_modes(variant_eigenanalysis(model, p)))
+        except (np.linalg.LinAlgError, ArithmeticError, RuntimeError):
+            rows.append(None)
+            ok[i] = False
+    good = next(r for r in rows if r is not None)
+    blank = tuple(np.full(a.shape, complex(np.nan, np.nan) if np.iscomplexobj(a) else np.nan, a.dtype) for a in good)
+    filled = [r if r is not None else blank for r in rows]
+    lam, cond, shapes = (np.stack(parts) for parts in zip(*filled, strict=True))
+    return lam, cond, shapes, ok
 
 
-def _tracked(lam: np.ndarray, cond: np.ndarray, shapes: np.ndarray, ref: int) -> tuple[np.ndarray, np.ndarray]:
-    """Modes followed from the reference point outwards in both directions, ordered by frequency there."""
+def _tracked(lam: np.ndarray, cond: np.ndarray, shapes: np.ndarray, ref: int, ok: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Modes followed from the reference point outwards in both directions, ordered by frequency there.
+
+    Points not evaluated (``ok`` False) are skipped by the tracking and stay NaN.
+    """
     steps, n = lam.shape
-    perm = np.empty((steps, n), dtype=int)
-    perm[ref:] = track_modes(lam[ref:], shapes[ref:])
-    perm[: ref + 1] = track_modes(lam[ref::-1], shapes[ref::-1])[::-1]
+    perm = np.tile(np.arange(n), (steps, 1))
+    after = ref + np.nonzero(ok[ref:])[0]
+    before = np.nonzero(ok[: ref + 1])[0][::-1]
+    perm[after] = track_modes(lam[after], shapes[after])
+    perm[before] = track_modes(lam[before], shapes[before])
     lam = np.take_along_axis(lam, perm, axis=-1)
     cond = np.take_along_axis(cond, perm, axis=-1)
     order = np.argsort(lam[ref].imag, kind="stable")
@@ -242,6 +261,7 @@ def _empty(n_damping: int, n_bedding: int) -> dict[str, Any]:
         "bedding_growth_rate_change": [nan],
         "damping_trend": np.array([0], np.int8),
         "bedding_trend": np.array([0], np.int8),
+        "failed_points": np.array([0]),
         "s1": np.array([0], np.int8),
         "s2": np.array([0], np.int8),
         "s3": np.array([0], np.int8),
@@ -286,20 +306,22 @@ def _evaluate(
     in_band = bool(criteria.band_hz[0] <= f[j] <= criteria.band_hz[1])
     s1 = in_band and bool(lam.real[j] > tol[j])
 
-    def follow(axis: Axis) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
-        lam_s, cond_s, shapes = _along(model, p, overrides, axis)
+    def follow(axis: Axis) -> tuple[np.ndarray, np.ndarray, int, int]:
+        lam_s, cond_s, shapes, ok = _along(model, p, overrides, axis)
         ref = _reference(axis, p)
-        lam_t, cond_t = _tracked(lam_s, cond_s, shapes, ref)
+        if not ok[ref]:  # the route fails at the sweep's Table 1 point although it succeeded at Table 1 itself
+            lam_s[ref], cond_s[ref], ok[ref] = lam, cond, True
+        lam_t, cond_t = _tracked(lam_s, cond_s, shapes, ref, ok)
         k = int(np.argmin(np.abs(lam_t[ref] - lam[j])))
-        return lam_t, cond_t, roundoff_tolerance(lam_t, cond_t)[:, k], k
+        return lam_t, roundoff_tolerance(lam_t, cond_t)[:, k], k, int(np.count_nonzero(~ok))
 
-    lam_d, _, tol_d, kd = follow(damping_axis)
-    lam_b, _, tol_b, kb = follow(bedding_axis)
+    lam_d, tol_d, kd, failed_d = follow(damping_axis)
+    lam_b, tol_b, kb, failed_b = follow(bedding_axis)
     ref_d = _reference(damping_axis, p)
     sigma_d, f_d = lam_d[:, kd].real, lam_d[:, kd].imag / (2 * np.pi)
     sigma_b, f_b = lam_b[:, kb].real, lam_b[:, kb].imag / (2 * np.pi)
     with np.errstate(divide="ignore", invalid="ignore"):
-        df = float(np.max(np.abs(f_d / f_d[ref_d] - 1.0))) if f_d[ref_d] != 0 else np.inf
+        df = float(np.nanmax(np.abs(f_d / f_d[ref_d] - 1.0))) if f_d[ref_d] != 0 else np.inf
     falls = trend_holds(sigma_d, tol_d, -1, criteria.trend)
     rises = trend_holds(sigma_b, tol_b, +1, criteria.trend)
     s2 = falls and df < criteria.frequency_tolerance
@@ -324,6 +346,7 @@ def _evaluate(
         "bedding_growth_rate_change": [float(sigma_b[-1] - sigma_b[0])],
         "damping_trend": np.array([int(falls)], np.int8),
         "bedding_trend": np.array([int(rises)], np.int8),
+        "failed_points": np.array([failed_d + failed_b]),
         "s1": np.array([int(s1)], np.int8),
         "s2": np.array([int(s2)], np.int8),
         "s3": np.array([int(s3)], np.int8),
@@ -468,6 +491,7 @@ ROW_VARIABLES = (
     "damping_trend",
     "bedding_growth_rate_change",
     "bedding_trend",
+    "failed_points",
 )
 
 

@@ -140,10 +140,16 @@ def table_lines(ds: xr.Dataset) -> list[str]:
                 valid=_valid(r),
                 candidate_sigma=g(r["candidate_growth_rate"], ".4g"),
                 candidate_frequency=g(r["candidate_frequency"], ".4g"),
-                frequency_change=pct(r["damping_frequency_change"]),
+                frequency_change=_change(r),
             )
         )
     return lines
+
+
+def _change(row: Mapping[str, Any]) -> str:
+    change = pct(row["damping_frequency_change"])
+    count = int(row.get("failed_points", 0))
+    return render("hypotheses.failed_points", change=change, count=count) if count else change
 
 
 def _validity(row: Mapping[str, Any]) -> str:

@@ -725,6 +725,7 @@ TEMPLATES: dict[str, str] = {
         "| {rank} | `{combination}` | {changes} | — | — | — | — | — | — | — | — | cannot be made: {problem} |"
     ),
     "hypotheses.faithful": "none (the faithful model)",
+    "hypotheses.failed_points": "{change}; the eigen route failed at {count} sweep points (NaN there: S2, S3 fail)",
     "hypotheses.change": "{equation} ({erratum})",
     "hypotheses.change_open": "{equation} (open choice)",
     "hypotheses.pass": "pass",

@@ -49,6 +49,7 @@ True
 from __future__ import annotations
 
 import logging
+import math
 import time
 from collections.abc import Callable
 
@@ -171,7 +172,7 @@ class EquationsOfMotion:
         """``ż`` for states ``z`` of shape ``(..., 2n)`` (batch axes first, matching ``p``)."""
         q, qdot = z[..., : self.n], z[..., self.n :]
         self.evaluations += 1
-        self.states += int(np.prod(z.shape[:-1], dtype=int))
+        self.states += math.prod(z.shape[:-1])
         return np.concatenate([qdot, self.forces(q, qdot) / self.mass], axis=-1)
 
 
@@ -219,17 +220,25 @@ def integrate_fixed_step(
     hh = np.broadcast_to(np.asarray(h, dtype=float), (z.shape[0],))[:, None]
     if np.any(~np.isfinite(hh)) or np.any(hh <= 0):
         raise ValueError(f"time step h = {np.asarray(h)} must be finite and > 0")
-    a, b = DOP853_A, DOP853_B
-    stages = len(b)
+    stages = len(DOP853_B)
     k = np.empty((stages, *z.shape))
+    flat = k.reshape(stages, -1)  # a view: the stages as rows
+    # Each stage's combination sum_j a_ij k_j is np.dot of the row a[i, :i] (as a 1 x i matrix) with the
+    # stages as an i x (B m) matrix: exactly the product np.tensordot(a[i, :i], k[:i], axes=1) forms (same
+    # shapes, same BLAS call, the same numbers to the last bit), without its per-call Python overhead.
+    rows = [DOP853_A[i, :i].reshape(1, i) for i in range(stages)]
+    weights = DOP853_B.reshape(1, stages)
+    combined = np.empty((1, flat.shape[1]))
     out = np.empty((n_steps // store_every + 1, *z.shape))
     out[0] = z
     started = last = time.perf_counter()
     for step in range(1, n_steps + 1):
         k[0] = rhs(z)
         for i in range(1, stages):
-            k[i] = rhs(z + hh * np.tensordot(a[i, :i], k[:i], axes=1))
-        z = z + hh * np.tensordot(b, k, axes=1)
+            np.dot(rows[i], flat[:i], out=combined)
+            k[i] = rhs(z + hh * combined.reshape(z.shape))
+        np.dot(weights, flat, out=combined)
+        z = z + hh * combined.reshape(z.shape)
         if step % store_every == 0:
             out[step // store_every] = z
         now = time.perf_counter()

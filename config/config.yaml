@@ -148,6 +148,21 @@ claims:
   unstable_mode_band_hz: [25.0, 35.0]
   high_pair_band_hz: [150.0, 250.0]
 
+# The hypothesis table (issue 9, calstudy.studies.hypotheses; fixed before looking at any result): the
+# faithful model, every variant (`calstudy variants`) and every pair at Table 1 through the paper's three
+# signatures. S1: the candidate (least stable mode in the band, else the least stable) grows within the band at
+# d/d0 = 1; S2: along the Figure 7 sweep's axis the tracked candidate's σ falls and its frequency moves by less
+# than frequency_tolerance; S3: along the Figure 8 sweep's axis its σ rises. The ranking names the best
+# combination among those passing all three, or the closest when none does.
+hypotheses:
+  model: two-roller
+  variants: all
+  pairs: true
+  band_hz: [25.0, 35.0]
+  frequency_tolerance: 0.01
+  trend: monotone
+  ranking: [signatures, valid, band, growth_rate]
+
 # Linear stage: split each sweep's grid into this many jobs (raise it on a cluster, see profiles/slurm).
 chunks: 1
 

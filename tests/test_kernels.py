@@ -319,3 +319,39 @@ def test_a_trajectory_is_the_same_on_both_routes(name: str) -> None:
         slow = integrate_fixed_step(EquationsOfMotion(model, p), z0, h, 400, store_every=400)
     scale = np.max(np.abs(slow), axis=-1, keepdims=True)
     assert np.all(np.abs(fast - slow) <= 1e-10 * scale)
+
+
+# -- the fused first-order right-hand side ---------------------------------------------------------
+
+
+@pytest.mark.parametrize("name", list(MODELS))
+def test_first_order_kernel_equals_the_integrators_numpy_route(name: str) -> None:
+    """kernels.first_order_kernel against EquationsOfMotion on the numpy route: one point and a batch of points."""
+    model = get_model(name)
+    n = len(model.dofs)
+    rng = np.random.default_rng(3)
+    for p in (model.parameters(), model.parameters(kby=np.linspace(0.5, 2.0, 6) * float(model.parameters().kby))):
+        dq, dv = (float(x) for x in model.state_scales(model.parameters()))
+        z = np.concatenate([rng.normal(scale=0.3 * dq, size=(6, n)), rng.normal(scale=dv, size=(6, n))], axis=-1)
+        z[0, 1] = 2.0 * float(np.max(p.h1 - p.h0))  # one state lifted off
+        with kernels.use_kernels(False):
+            eom = EquationsOfMotion(model, p)
+            reference = eom(z)
+        fused = kernels.first_order_kernel(model, p, eom.prestress, eom.stiffness, eom.damping, eom.mass)
+        assert fused is not None
+        assert_same_forces(fused(z)[:, n:], reference[:, n:])
+        assert np.array_equal(fused(z)[:, :n], z[:, n:])
+
+
+def test_first_order_kernel_refuses_what_the_nip_forces_refuse() -> None:
+    class Changed(TwoRoller):
+        pass
+
+    p = TwoRoller().parameters()
+    parts = (np.zeros(4), np.ones(4), np.ones(4), np.ones(4))
+    assert kernels.first_order_kernel(Changed(), p, *parts) is None
+    with kernels.use_kernels(False):
+        assert kernels.first_order_kernel(get_model("two-roller"), p, *parts) is None
+    fused = kernels.first_order_kernel(get_model("two-roller"), p, *parts)
+    with pytest.raises(ValueError, match=r"\(rows, 8\)"):
+        fused(np.zeros((2, 4)))

@@ -34,7 +34,6 @@ import math
 import os
 from collections.abc import Iterator
 from contextlib import contextmanager
-from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -42,7 +41,16 @@ import numpy as np
 from calstudy.physics.parameters import Parameters
 from calstudy.physics.quadrature import reference_rule
 
-__all__ = ["ENV_VAR", "PARAMETER_KEYS", "compiled_nip_forces", "enabled", "use_kernels", "warm_up"]
+__all__ = [
+    "ENV_VAR",
+    "PARAMETER_KEYS",
+    "FirstOrderKernel",
+    "compiled_nip_forces",
+    "enabled",
+    "first_order_kernel",
+    "use_kernels",
+    "warm_up",
+]
 
 #: ``CALSTUDY_KERNELS=0`` (or ``off``, ``no``, ``false``, ``numpy``) keeps every model on the numpy route.
 ENV_VAR = "CALSTUDY_KERNELS"
@@ -154,175 +162,207 @@ def _stick_face(
     return normal, (tangential if comp > 0.0 else 0.0)
 
 
-def _rows(params: np.ndarray, q: np.ndarray, qdot: np.ndarray) -> int:
-    return max(params.shape[0], q.shape[0], qdot.shape[0])
+def _single_slip(pr: np.ndarray, qi: np.ndarray, qdi: np.ndarray, rule: np.ndarray, out: np.ndarray) -> None:
+    """``[T, P]`` of :class:`calstudy.physics.models.SingleSlip` (Eqs. (1)–(7)) at one state, into ``out``."""
+    r, h0, h1, kby, mu, v, slip = pr[0], pr[1], pr[2], pr[3], pr[4], pr[5], pr[6]
+    delta = h1 - (h0 + qi[1])  # Eq. (2)
+    d = max(delta, 0.0)
+    s_hat = math.sqrt(d * (2.0 * r - d))  # Eq. (4)
+    spin = (1.0 + slip) * v / r
+    s_st = _sticking_point((v - qdi[0]) / (spin * r), r, s_hat)  # Eq. (5)
+    normal = 0.0
+    tangential = 0.0
+    for piece in range(2):  # active [0, s_st] (upper signs), passive [s_st, s_hat]
+        lo = 0.0 if piece == 0 else s_st
+        hi = s_st if piece == 0 else s_hat
+        mu_signed = mu if piece == 0 else -mu
+        half = 0.5 * (hi - lo)
+        for j in range(rule.shape[1]):
+            s = lo + half * rule[0, j]
+            s2 = s * s
+            root = math.sqrt(r * r - s2)
+            wl = half * rule[1, j] * (kby * max(delta - s2 / (r + root), 0.0))
+            normal += wl
+            tangential += wl * _slip_ratio(s, root, mu_signed)
+    out[0] = tangential
+    out[1] = normal
 
 
-def _single_slip(params: np.ndarray, q: np.ndarray, qdot: np.ndarray, rule: np.ndarray) -> np.ndarray:
-    """``[T, P]`` of :class:`calstudy.physics.models.SingleSlip` (Eqs. (1)–(7)) for each row."""
-    n_rows = _rows(params, q, qdot)
-    out = np.empty((n_rows, 2))
-    for i in range(n_rows):
-        pr = params[i if params.shape[0] > 1 else 0]
-        qi = q[i if q.shape[0] > 1 else 0]
-        qdi = qdot[i if qdot.shape[0] > 1 else 0]
-        r, h0, h1, kby, mu, v, slip = pr[0], pr[1], pr[2], pr[3], pr[4], pr[5], pr[6]
-        delta = h1 - (h0 + qi[1])  # Eq. (2)
-        d = max(delta, 0.0)
-        s_hat = math.sqrt(d * (2.0 * r - d))  # Eq. (4)
-        spin = (1.0 + slip) * v / r
-        s_st = _sticking_point((v - qdi[0]) / (spin * r), r, s_hat)  # Eq. (5)
-        normal = 0.0
-        tangential = 0.0
-        for piece in range(2):  # active [0, s_st] (upper signs), passive [s_st, s_hat]
-            lo = 0.0 if piece == 0 else s_st
-            hi = s_st if piece == 0 else s_hat
-            mu_signed = mu if piece == 0 else -mu
-            half = 0.5 * (hi - lo)
-            for j in range(rule.shape[1]):
-                s = lo + half * rule[0, j]
-                s2 = s * s
-                root = math.sqrt(r * r - s2)
-                wl = half * rule[1, j] * (kby * max(delta - s2 / (r + root), 0.0))
-                normal += wl
-                tangential += wl * _slip_ratio(s, root, mu_signed)
-        out[i, 0] = tangential
-        out[i, 1] = normal
-    return out
+def _two_roller(pr: np.ndarray, qi: np.ndarray, qdi: np.ndarray, rule: np.ndarray, out: np.ndarray) -> None:
+    """Generalised nip forces of :class:`calstudy.physics.models.TwoRoller` (Eqs. (12)–(21)) at one state."""
+    r1, r2, h0, h1, kby, mu, v, slip1, slip2 = pr[0], pr[1], pr[2], pr[3], pr[4], pr[5], pr[6], pr[7], pr[8]
+    comp, s_hat, sa, ca = _two_roller_geometry(r1, r2, h0, h1, qi)
+    spin1 = (1.0 + slip1) * v / r1
+    spin2 = (1.0 + slip2) * v / r2
+    # Eq. (18) for each roller, y2 pointing down
+    st1 = _sticking_point((v - qdi[0] * ca - qdi[1] * sa) / (spin1 * r1), r1, s_hat)
+    st2 = _sticking_point((v - qdi[2] * ca + qdi[3] * sa) / (spin2 * r2), r2, s_hat)
+    a = min(st1, st2)
+    b = max(st1, st2)
+    first_drives = st1 >= st2
+    normal = 0.0
+    t1 = 0.0
+    t2 = 0.0
+    for piece in range(3):  # [0, a] both drive, [a, b] the farther sticking point drives, [b, s_hat] both driven
+        if piece == 0:
+            lo, hi, sign1, sign2 = 0.0, a, 1.0, 1.0
+        elif piece == 1:
+            lo, hi = a, b
+            sign1 = 1.0 if first_drives else -1.0
+            sign2 = -1.0 if first_drives else 1.0
+        else:
+            lo, hi, sign1, sign2 = b, s_hat, -1.0, -1.0
+        half = 0.5 * (hi - lo)
+        for j in range(rule.shape[1]):
+            s = lo + half * rule[0, j]
+            s2 = s * s
+            root1 = math.sqrt(r1 * r1 - s2)
+            root2 = math.sqrt(r2 * r2 - s2)
+            wl = half * rule[1, j] * (kby * max(comp - s2 / (r1 + root1) - s2 / (r2 + root2), 0.0))
+            normal += wl
+            t1 += wl * _slip_ratio(s, root1, mu * sign1)
+            t2 += wl * _slip_ratio(s, root2, mu * sign2)
+    _assemble_two(out, normal, t1, t2, sa)
 
 
-def _two_roller(params: np.ndarray, q: np.ndarray, qdot: np.ndarray, rule: np.ndarray) -> np.ndarray:
-    """Generalised nip forces of :class:`calstudy.physics.models.TwoRoller` (Eqs. (12)–(21)) for each row."""
-    n_rows = _rows(params, q, qdot)
-    out = np.empty((n_rows, 4))
-    for i in range(n_rows):
-        pr = params[i if params.shape[0] > 1 else 0]
-        qi = q[i if q.shape[0] > 1 else 0]
-        qdi = qdot[i if qdot.shape[0] > 1 else 0]
-        r1, r2, h0, h1, kby, mu, v, slip1, slip2 = pr[0], pr[1], pr[2], pr[3], pr[4], pr[5], pr[6], pr[7], pr[8]
-        comp, s_hat, sa, ca = _two_roller_geometry(r1, r2, h0, h1, qi)
-        spin1 = (1.0 + slip1) * v / r1
-        spin2 = (1.0 + slip2) * v / r2
-        # Eq. (18) for each roller, y2 pointing down
-        st1 = _sticking_point((v - qdi[0] * ca - qdi[1] * sa) / (spin1 * r1), r1, s_hat)
-        st2 = _sticking_point((v - qdi[2] * ca + qdi[3] * sa) / (spin2 * r2), r2, s_hat)
-        a = min(st1, st2)
-        b = max(st1, st2)
-        first_drives = st1 >= st2
-        normal = 0.0
-        t1 = 0.0
-        t2 = 0.0
-        for piece in range(3):  # [0, a] both drive, [a, b] the farther sticking point drives, [b, s_hat] both driven
-            if piece == 0:
-                lo, hi, sign1, sign2 = 0.0, a, 1.0, 1.0
-            elif piece == 1:
-                lo, hi = a, b
-                sign1 = 1.0 if first_drives else -1.0
-                sign2 = -1.0 if first_drives else 1.0
-            else:
-                lo, hi, sign1, sign2 = b, s_hat, -1.0, -1.0
-            half = 0.5 * (hi - lo)
-            for j in range(rule.shape[1]):
-                s = lo + half * rule[0, j]
-                s2 = s * s
-                root1 = math.sqrt(r1 * r1 - s2)
-                root2 = math.sqrt(r2 * r2 - s2)
-                wl = half * rule[1, j] * (kby * max(comp - s2 / (r1 + root1) - s2 / (r2 + root2), 0.0))
-                normal += wl
-                t1 += wl * _slip_ratio(s, root1, mu * sign1)
-                t2 += wl * _slip_ratio(s, root2, mu * sign2)
-        _assemble_two(out, i, normal, t1, t2, sa)
-    return out
-
-
-def _assemble_two(out: np.ndarray, i: int, normal: float, t1: float, t2: float, sa: float) -> None:
+def _assemble_two(out: np.ndarray, normal: float, t1: float, t2: float, sa: float) -> None:
     """``F1 = P n + T1 t``, ``F2 = -P n + T2 t`` as generalised forces (``_TwoRollers._generalized``)."""
     ca = math.sqrt(1.0 - sa * sa)
-    out[i, 0] = -normal * sa + t1 * ca
-    out[i, 1] = normal * ca + t1 * sa
-    out[i, 2] = normal * sa + t2 * ca
-    out[i, 3] = normal * ca - t2 * sa
+    out[0] = -normal * sa + t1 * ca
+    out[1] = normal * ca + t1 * sa
+    out[2] = normal * sa + t2 * ca
+    out[3] = normal * ca - t2 * sa
 
 
-def _single_stick(params: np.ndarray, q: np.ndarray, qdot: np.ndarray, rule: np.ndarray) -> np.ndarray:
-    """``[T, P]`` of :class:`calstudy.physics.models.SingleStick` (Eqs. (24)–(28)) for each row."""
-    n_rows = max(params.shape[0], q.shape[0])
-    out = np.empty((n_rows, 2))
+def _single_stick(pr: np.ndarray, qi: np.ndarray, qdi: np.ndarray, rule: np.ndarray, out: np.ndarray) -> None:
+    """``[T, P]`` of :class:`calstudy.physics.models.SingleStick` (Eqs. (24)–(28)) at one state."""
+    r, h0, h1, kby, kbx, v, slip = pr[0], pr[1], pr[2], pr[3], pr[4], pr[5], pr[6]
+    delta = h1 - (h0 + qi[1])
+    d = max(delta, 0.0)
+    s_hat = math.sqrt(d * (2.0 * r - d))
+    normal, tangential = _stick_face(kby, kbx, r, -1.0, delta, s_hat, v, (1.0 + slip) * v / r, rule)
+    out[0] = tangential
+    out[1] = normal
+
+
+def _two_roller_stick(pr: np.ndarray, qi: np.ndarray, qdi: np.ndarray, rule: np.ndarray, out: np.ndarray) -> None:
+    """Generalised nip forces of :class:`calstudy.physics.models.TwoRollerStick` at one state."""
+    r1, r2, h0, h1, kby, kbx, v, slip1, slip2 = pr[0], pr[1], pr[2], pr[3], pr[4], pr[5], pr[6], pr[7], pr[8]
+    comp, s_hat, sa, _ = _two_roller_geometry(r1, r2, h0, h1, qi)
+    normal, t1 = _stick_face(kby, kbx, r1, r2, comp, s_hat, v, (1.0 + slip1) * v / r1, rule)
+    _, t2 = _stick_face(kby, kbx, r2, r1, comp, s_hat, v, (1.0 + slip2) * v / r2, rule)
+    _assemble_two(out, normal, t1, t2, sa)
+
+
+def _state_forces(model: int, pr: np.ndarray, qi: np.ndarray, qdi: np.ndarray, rule: np.ndarray, out: np.ndarray) -> None:
+    if model == 0:
+        _single_slip(pr, qi, qdi, rule, out)
+    elif model == 1:
+        _two_roller(pr, qi, qdi, rule, out)
+    elif model == 2:
+        _single_stick(pr, qi, qdi, rule, out)
+    else:
+        _two_roller_stick(pr, qi, qdi, rule, out)
+
+
+def _nip_forces(model: int, params: np.ndarray, q: np.ndarray, qdot: np.ndarray, rule: np.ndarray) -> np.ndarray:
+    """``Q`` for each row; ``params``, ``q``, ``qdot`` have one row per state or a single row for all."""
+    n_rows = max(params.shape[0], q.shape[0], qdot.shape[0])
+    out = np.empty((n_rows, q.shape[1]))
     for i in range(n_rows):
         pr = params[i if params.shape[0] > 1 else 0]
         qi = q[i if q.shape[0] > 1 else 0]
-        r, h0, h1, kby, kbx, v, slip = pr[0], pr[1], pr[2], pr[3], pr[4], pr[5], pr[6]
-        delta = h1 - (h0 + qi[1])
-        d = max(delta, 0.0)
-        s_hat = math.sqrt(d * (2.0 * r - d))
-        normal, tangential = _stick_face(kby, kbx, r, -1.0, delta, s_hat, v, (1.0 + slip) * v / r, rule)
-        out[i, 0] = tangential
-        out[i, 1] = normal
+        qdi = qdot[i if qdot.shape[0] > 1 else 0]
+        _state_forces(model, pr, qi, qdi, rule, out[i])
     return out
 
 
-def _two_roller_stick(params: np.ndarray, q: np.ndarray, qdot: np.ndarray, rule: np.ndarray) -> np.ndarray:
-    """Generalised nip forces of :class:`calstudy.physics.models.TwoRollerStick` for each row."""
-    n_rows = max(params.shape[0], q.shape[0])
-    out = np.empty((n_rows, 4))
-    for i in range(n_rows):
+def _first_order(model: int, params: np.ndarray, z: np.ndarray, bearing: np.ndarray, rule: np.ndarray) -> np.ndarray:
+    """``ż = [q̇, (F_0 + Q - K_b q - D_b q̇)/M]`` for each row of ``z``, in the order of
+    :class:`calstudy.numerics.integrator.EquationsOfMotion`; ``bearing`` is ``(4, rows or 1, n)``:
+    ``F_0``, the diagonals of ``K_b``, ``D_b`` and ``M``."""
+    n = z.shape[1] // 2
+    out = np.empty_like(z)
+    force = np.empty(n)
+    for i in range(z.shape[0]):
         pr = params[i if params.shape[0] > 1 else 0]
-        qi = q[i if q.shape[0] > 1 else 0]
-        r1, r2, h0, h1, kby, kbx, v, slip1, slip2 = pr[0], pr[1], pr[2], pr[3], pr[4], pr[5], pr[6], pr[7], pr[8]
-        comp, s_hat, sa, _ = _two_roller_geometry(r1, r2, h0, h1, qi)
-        normal, t1 = _stick_face(kby, kbx, r1, r2, comp, s_hat, v, (1.0 + slip1) * v / r1, rule)
-        _, t2 = _stick_face(kby, kbx, r2, r1, comp, s_hat, v, (1.0 + slip2) * v / r2, rule)
-        _assemble_two(out, i, normal, t1, t2, sa)
+        b = i if bearing.shape[1] > 1 else 0
+        _state_forces(model, pr, z[i, :n], z[i, n:], rule, force)
+        for k in range(n):
+            qdk = z[i, n + k]
+            out[i, k] = qdk
+            out[i, n + k] = (bearing[0, b, k] + force[k] - bearing[1, b, k] * z[i, k] - bearing[2, b, k] * qdk) / bearing[3, b, k]
     return out
 
 
-_HELPERS = ("_sticking_point", "_slip_ratio", "_beta_minus_sin", "_two_roller_geometry", "_stick_face", "_rows", "_assemble_two")
-_KERNELS = {
-    "single-slip": "_single_slip",
-    "two-roller": "_two_roller",
-    "single-stick": "_single_stick",
-    "two-roller-stick": "_two_roller_stick",
-}
+_HELPERS = (
+    "_sticking_point",
+    "_slip_ratio",
+    "_beta_minus_sin",
+    "_two_roller_geometry",
+    "_stick_face",
+    "_assemble_two",
+    "_single_slip",
+    "_two_roller",
+    "_single_stick",
+    "_two_roller_stick",
+    "_state_forces",
+)
+_MODEL_IDS = {"single-slip": 0, "two-roller": 1, "single-stick": 2, "two-roller-stick": 3}
 _compiled: dict[str, Any] = {}
 
 
 def _build() -> None:
-    """Compile the kernels (numba imported here, on first use): helpers first, so the kernels call machine code."""
+    """Compile the kernels (numba imported here, on first use): helpers first, so the kernels call machine code.
+
+    One signature per kernel: C-contiguous parameter rows and rule, any layout for the states
+    (the integrator passes column slices of its state array), so no call compiles anew.
+    """
     import numba
 
-    jit = numba.njit(cache=True, error_model="numpy", nogil=True)
+    options = {"cache": True, "error_model": "numpy", "nogil": True}
     module = globals()
     for name in _HELPERS:
         if not hasattr(module[name], "py_func"):  # not compiled yet
-            module[name] = jit(module[name])
-    for model, name in _KERNELS.items():
-        _compiled[model] = jit(module[name])
+            module[name] = numba.njit(**options)(module[name])
+    c2, a2, c3 = numba.float64[:, ::1], numba.float64[:, :], numba.float64[:, :, ::1]
+    _compiled["nip_forces"] = numba.njit(c2(numba.int64, c2, a2, a2, c2), **options)(_nip_forces)
+    _compiled["first_order"] = numba.njit(c2(numba.int64, c2, c2, c3, c2), **options)(_first_order)
 
 
-@lru_cache(maxsize=8)
-def _rule(nodes: int) -> np.ndarray:
-    """``[x + 1, w]`` of the ``nodes``-point Gauss–Legendre rule on [-1, 1], shape ``(2, nodes)``."""
-    x, w = reference_rule(nodes)
-    rule = np.stack([x + 1.0, w])
-    rule.setflags(write=False)
+_rules: dict[tuple[str, int], np.ndarray] = {}
+
+
+def _rule(name: str, nodes: int) -> np.ndarray:
+    """``[x + 1, w]`` of the Gauss–Legendre rule on [-1, 1] the model integrates with, shape ``(2, m)``.
+
+    ``m = nodes`` per piece for the slip models, ``2 nodes`` over the whole nip for the sticking models.
+    """
+    rule = _rules.get((name, nodes))
+    if rule is None:
+        x, w = reference_rule(2 * nodes if name in ("single-stick", "two-roller-stick") else nodes)
+        rule = _rules[name, nodes] = np.ascontiguousarray(np.stack([x + 1.0, w]))
     return rule
 
 
-_point_cache: dict[int, tuple[Parameters, np.ndarray]] = {}
+_point_rows: dict[tuple[str, int], tuple[Parameters, np.ndarray]] = {}
+
+
+def _point_row(name: str, p: Parameters) -> np.ndarray:
+    """The parameter vector ``(1, k)`` of one parameter point, cached by the identity of ``p``."""
+    hit = _point_rows.get((name, id(p)))
+    if hit is not None and hit[0] is p:
+        return hit[1]
+    row = np.array([[float(p[k]) for k in PARAMETER_KEYS[name]]])
+    if len(_point_rows) >= 64:
+        _point_rows.clear()
+    _point_rows[name, id(p)] = (p, row)  # holds p, so its id is not reused while cached
+    return row
 
 
 def _parameter_rows(name: str, p: Parameters, shape: tuple[int, ...]) -> np.ndarray:
-    """The kernel's parameter vectors, ``(1, k)`` for a single point, else one row per state."""
+    """One parameter vector per state, ``(prod(shape), k)``, the parameters aligned as ``NipModel._align`` does."""
     keys = PARAMETER_KEYS[name]
-    if not p.shape:
-        hit = _point_cache.get(id(p))
-        if hit is not None and hit[0] is p:
-            return hit[1]
-        row = np.array([[float(p[k]) for k in keys]])
-        if len(_point_cache) >= 64:
-            _point_cache.clear()
-        _point_cache[id(p)] = (p, row)  # holds p: its id is not reused while cached
-        return row
     extra = len(shape) - len(p.shape)
     aligned = p.shape + (1,) * extra if extra > 0 else p.shape
     rows = np.empty((*shape, len(keys)))
@@ -334,8 +374,16 @@ def _parameter_rows(name: str, p: Parameters, shape: tuple[int, ...]) -> np.ndar
 
 def _state_rows(x: np.ndarray, shape: tuple[int, ...], n: int) -> np.ndarray:
     if x.shape[:-1] == shape or x.size == n:
-        return np.ascontiguousarray(x.reshape(-1, n))
-    return np.ascontiguousarray(np.broadcast_to(x, (*shape, n)).reshape(-1, n))
+        return x.reshape(-1, n)
+    return np.broadcast_to(x, (*shape, n)).reshape(-1, n)
+
+
+def _kernel(which: str) -> Any:
+    kernel = _compiled.get(which)
+    if kernel is None:
+        _build()
+        kernel = _compiled[which]
+    return kernel
 
 
 def compiled_nip_forces(name: str, p: Parameters, q: np.ndarray, qdot: np.ndarray, nodes: int) -> np.ndarray | None:
@@ -347,35 +395,97 @@ def compiled_nip_forces(name: str, p: Parameters, q: np.ndarray, qdot: np.ndarra
     (a last axis that is not the model's degrees of freedom, an empty batch): the caller then
     takes the numpy route, which raises its own errors.
     """
+    kernel = _kernel("nip_forces")
     n = _DOFS[name]
+    if not p.shape and q.shape == qdot.shape:  # one parameter point, states as the integrator passes them
+        if q.ndim == 2 and q.shape[1] == n and q.shape[0]:
+            return kernel(_MODEL_IDS[name], _point_row(name, p), q, qdot, _rule(name, nodes))
+        if q.ndim == 1 and q.shape[0] == n:
+            return kernel(_MODEL_IDS[name], _point_row(name, p), q[None], qdot[None], _rule(name, nodes))[0]
     if q.ndim == 0 or qdot.ndim == 0 or q.shape[-1] != n or qdot.shape[-1] != n or q.size == 0 or qdot.size == 0:
         return None
     uses_qdot = _USES_QDOT[name]
-    if not p.shape and (q.shape == qdot.shape or not uses_qdot):
-        shape = q.shape[:-1]
-    else:
-        states = np.broadcast_shapes(q.shape[:-1], qdot.shape[:-1]) if uses_qdot else q.shape[:-1]
-        extra = len(states) - len(p.shape)
-        aligned = p.shape + (1,) * extra if extra > 0 else p.shape
-        shape = np.broadcast_shapes(aligned, states)
-    if not _compiled:
-        _build()
-    params = _parameter_rows(name, p, shape)
+    states = np.broadcast_shapes(q.shape[:-1], qdot.shape[:-1]) if uses_qdot else q.shape[:-1]
+    extra = len(states) - len(p.shape)
+    shape = np.broadcast_shapes(p.shape + (1,) * extra if extra > 0 else p.shape, states)
+    params = _point_row(name, p) if not p.shape else _parameter_rows(name, p, shape)
     rows_q = _state_rows(q, shape, n)
     rows_qdot = _state_rows(qdot, shape, n) if uses_qdot else rows_q
-    rule = _rule(2 * nodes if name == "single-stick" or name == "two-roller-stick" else nodes)
-    return _compiled[name](params, rows_q, rows_qdot, rule).reshape((*shape, n))
+    return kernel(_MODEL_IDS[name], params, rows_q, rows_qdot, _rule(name, nodes)).reshape((*shape, n))
+
+
+class FirstOrderKernel:
+    """``ż = [q̇, M⁻¹ (F_0 + Q(q, q̇) - D_b q̇ - K_b q)]`` in one compiled call (the integrator's hot loop).
+
+    The same arithmetic, in the same order, as :class:`calstudy.numerics.integrator.EquationsOfMotion`
+    on the compiled nip forces, without numpy's per-operation cost around them. Build it with
+    :func:`first_order_kernel`, which decides whether the model may use it.
+
+    Parameters
+    ----------
+    name
+        A faithful model's name.
+    p
+        One parameter point, or a batch of shape ``(B,)`` (one per state row).
+    prestress, stiffness, damping, mass
+        ``F_0`` and the diagonals of ``K_b``, ``D_b``, ``M``: shape ``(n,)`` or ``(B, n)``.
+    nodes
+        Gauss–Legendre nodes per piece, as :meth:`calstudy.physics.models.NipModel.nip_forces`.
+    """
+
+    def __init__(
+        self,
+        name: str,
+        p: Parameters,
+        prestress: np.ndarray,
+        stiffness: np.ndarray,
+        damping: np.ndarray,
+        mass: np.ndarray,
+        nodes: int = 8,
+    ) -> None:
+        n = _DOFS[name]
+        parts = [np.asarray(x, dtype=float) for x in (prestress, stiffness, damping, mass)]
+        rows = max(x.reshape(-1, n).shape[0] for x in parts)
+        self.model_id = _MODEL_IDS[name]
+        self.n = n
+        self.batch = p.shape[0] if p.shape else None
+        self.params = _point_row(name, p) if not p.shape else _parameter_rows(name, p, p.shape)
+        self.bearing = np.ascontiguousarray(np.stack([np.broadcast_to(x.reshape(-1, n), (rows, n)) for x in parts]))
+        self.rule = _rule(name, nodes)
+        self.kernel = _kernel("first_order")
+
+    def __call__(self, z: np.ndarray) -> np.ndarray:
+        """``ż`` for states ``z`` of shape ``(rows, 2n)`` (one row per batch member for a batch ``p``)."""
+        z = np.ascontiguousarray(z, dtype=float)
+        if z.ndim != 2 or z.shape[1] != 2 * self.n or (self.batch is not None and z.shape[0] != self.batch):
+            raise ValueError(f"z has shape {z.shape}: needs (rows, {2 * self.n}) with one row per parameter point")
+        return self.kernel(self.model_id, self.params, z, self.bearing, self.rule)
+
+
+def first_order_kernel(
+    model: Any, p: Parameters, prestress: Any, stiffness: Any, damping: Any, mass: Any
+) -> FirstOrderKernel | None:
+    """The compiled first-order right-hand side for ``model`` at ``p``, or ``None`` for the numpy route.
+
+    ``None`` unless the model is one of the faithful classes exactly (no subclass, no wrapper,
+    no ``variants``), the compiled route is :func:`enabled` and ``p`` is one point or a 1-D batch.
+    """
+    from calstudy.physics import models  # the faithful classes (models imports this module lazily)
+
+    if type(model) not in models._COMPILED or getattr(model, "variants", None) or not enabled() or len(p.shape) > 1:
+        return None
+    return FirstOrderKernel(model.name, p, prestress, stiffness, damping, mass)
 
 
 def warm_up() -> float:
-    """Compile (or load from numba's cache) all four kernels now; returns the seconds it took."""
+    """Compile (or load from numba's cache) both kernels for all four models now; returns the seconds it took."""
     import time
 
     t0 = time.perf_counter()
-    if not _compiled:
-        _build()
-    one = np.zeros((1, 4))
     for name, keys in PARAMETER_KEYS.items():
+        n = _DOFS[name]
+        one = np.zeros((1, n))
         params = np.full((1, len(keys)), 0.1)
-        _compiled[name](params, one[:, : _DOFS[name]], one[:, : _DOFS[name]], _rule(2))
+        _kernel("nip_forces")(_MODEL_IDS[name], params, one, one, _rule(name, 1))
+        _kernel("first_order")(_MODEL_IDS[name], params, np.zeros((1, 2 * n)), np.ones((4, 1, n)), _rule(name, 1))
     return time.perf_counter() - t0

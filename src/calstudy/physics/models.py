@@ -384,14 +384,11 @@ class NipModel(ABC):
         """
         q = np.asarray(q, dtype=float)
         qdot = np.asarray(qdot, dtype=float)
-        if type(self) in _COMPILED and not getattr(self, "variants", None):
+        if type(self) in _COMPILED and not getattr(self, "variants", None) and _kernels().enabled():
             # the faithful classes exactly: subclasses, wrappers and variants keep the numpy route
-            from calstudy.physics import kernels  # numba is imported on the first faithful evaluation only
-
-            if kernels.enabled():
-                out = kernels.compiled_nip_forces(self.name, p, q, qdot, nodes)
-                if out is not None:
-                    return out
+            out = _kernels().compiled_nip_forces(self.name, p, q, qdot, nodes)
+            if out is not None:
+                return out
         return self._generalized(self.nip_state(p, q, qdot, nodes))
 
     def prestress(self, p: Parameters) -> np.ndarray:
@@ -675,6 +672,16 @@ class TwoRollerStick(_TwoRollers):
 MODELS: dict[str, NipModel] = {m.name: m for m in (SingleSlip(), TwoRoller(), SingleStick(), TwoRollerStick())}
 #: Classes whose nip forces have a compiled twin (calstudy.physics.kernels), matched by exact type.
 _COMPILED: frozenset[type] = frozenset({SingleSlip, TwoRoller, SingleStick, TwoRollerStick})
+_KERNELS_MODULE: list[Any] = []
+
+
+def _kernels() -> Any:
+    """:mod:`calstudy.physics.kernels`, imported on the first faithful evaluation (numba is compiled there, on first use)."""
+    if not _KERNELS_MODULE:
+        from calstudy.physics import kernels
+
+        _KERNELS_MODULE.append(kernels)
+    return _KERNELS_MODULE[0]
 
 
 def get_model(name: str) -> NipModel:

@@ -16,7 +16,7 @@ web_force_balance        ``1 - |Σ T_i| / web_tension_capacity``: the net force 
 contact                  ``min(1 - h_min/h1, 1 - µ tan β_hat)``: compressed at the narrowest
                          point (Eqs. (2), (12)) and a positive normal line load over the nip
                          (``cos β - µ sin β > 0`` in Eqs. (6b), (19b); slip models only)
-quasi_stationary_nip     ``T_mode / (ratio · s_hat/v) - 1`` for the judged mode (Sec. 2)
+quasi_stationary_nip     ``T_mode / (ratio · t_transit) - 1`` for the judged mode (Sec. 2), ``t_transit = (s_hat - s_exit)/v``
 nip_angle                ``1 - β_hat / max_nip_angle`` (largest over the rollers)
 thin_paper               ``1 - (h1 / r_min) / max_thickness_ratio``
 compression              ``h_min / h1``: the paper keeps a positive thickness, strain < 1
@@ -146,12 +146,21 @@ def _radii(model: NipModel, p: Parameters) -> list[np.ndarray]:
 
 
 def transit_time(model: NipModel, p: Parameters, q: np.ndarray | None = None) -> np.ndarray:
-    """Time a material point of the paper spends in the nip, ``s_hat / v`` (s), at state ``q``."""
+    """Time a material point of the paper spends in the nip, ``s_hat / v`` (s), at state ``q``.
+
+    The contact length is ``s_hat - s_exit``: a model whose nip state has an exit ``s_exit < 0``
+    (the paper recovering elastically past the narrowest point, a variant) keeps the paper in
+    contact over both halves; the faithful models leave it at ``s = 0``.
+    """
     n = len(model.dofs)
     q = np.zeros((*p.shape, n)) if q is None else np.asarray(q, dtype=float)
     state = model.nip_state(p, q, np.zeros_like(q))
     v = _expand(p.v, np.ndim(state.s_hat) - len(p.shape))
-    return np.asarray(state.s_hat) / v
+    return _contact_length(state) / v
+
+
+def _contact_length(state) -> np.ndarray:
+    return np.asarray(state.s_hat) - np.asarray(getattr(state, "s_exit", 0.0))
 
 
 def _bearing_frequency_hz(model: NipModel, p: Parameters) -> np.ndarray:
@@ -246,7 +255,7 @@ def premises(
         contact = np.minimum(contact, 1.0 - np.asarray(pa.mu) * tan_hat)
     out["contact"] = contact
 
-    transit = s_hat / np.asarray(pa.v)
+    transit = np.broadcast_to(_contact_length(state), shape) / np.asarray(pa.v)
     if frequencies_hz is None:
         f = _bearing_frequency_hz(model, pa)[..., None]
     else:

@@ -292,10 +292,15 @@ def _choose_exponents(model: NipModel, p: Parameters, z0: np.ndarray) -> np.ndar
         estimates.append(jac)
     est = np.stack(estimates)  # (K, n, m)
     change = np.linalg.norm(np.diff(est, axis=0), axis=-2)  # (K-1, m)
-    size = np.linalg.norm(est[1:], axis=-2) + 1e-300
+    norms = np.linalg.norm(est, axis=-2)  # (K, m)
+    size = norms[1:] + 1e-300
     rel = change / size
+    all_zero = np.all(norms == 0.0, axis=0)
+    # a column that vanishes at some steps only: the perturbation fell below round-off there (e.g. ẏ through a
+    # small tilt sin α0 off the steady state); two such zeros "agree" without resolving anything
+    vanished = (norms[1:] == 0.0) | (norms[:-1] == 0.0)
+    rel = np.where(vanished & ~all_zero, np.inf, rel)
     best = np.argmin(rel, axis=0)
-    all_zero = np.all(np.linalg.norm(est, axis=-2) == 0.0, axis=0)
     exps = np.asarray(CANDIDATE_EXPONENTS, dtype=float)[1:][best]
     return np.where(all_zero, 6.0, exps)
 

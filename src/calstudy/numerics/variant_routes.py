@@ -267,7 +267,10 @@ def delay_eigenanalysis(model: NipModel, p: Parameters, *, collocation_nodes: in
     steps = 8 + int(np.ceil(16.0 * float(np.max(np.abs(lam0) * tau[..., None])))) if np.any(tau > 0) else 0
     lam = np.array(lam0)
     for k in range(1, steps + 1):
-        lam = _newton(ds, lam, tau * (k / steps))
+        try:
+            lam = _newton(ds, lam, tau * (k / steps))
+        except RuntimeError:  # a real root meeting another one (a double root): leave the real axis
+            lam = _newton(ds, lam + 1e-3j * np.abs(lam) * np.where(lam.imag >= 0, 1.0, -1.0), tau * (k / steps))
     right, left, dd = _null_vectors(ds, lam)
     lam_o, full_r, full_l, cond = _finish(ds, lam, right, left, dd)
     lam0_o = np.take_along_axis(lam0, _order(lam), -1)

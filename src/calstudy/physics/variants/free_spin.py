@@ -56,11 +56,13 @@ from calstudy.physics.models import NipModel, NipState
 from calstudy.physics.parameters import ParameterError, Parameters, ParameterSpec
 from calstudy.physics.quadrature import DEFAULT_NODES
 
-__all__ = ["BISECTION_STEPS", "FreeSpin", "build"]
+__all__ = ["BISECTION_STEPS", "SLIP_TOLERANCE", "FreeSpin", "build"]
 
 #: Bisection steps for the torque-free sticking point (its position as a fraction of the nip
 #: length, halved each step: 2^-60 is below double precision).
 BISECTION_STEPS = 60
+#: Relative difference within which a given slip ratio counts as the torque-free one.
+SLIP_TOLERANCE = 1e-9
 
 
 def build(model: NipModel) -> NipModel:
@@ -131,24 +133,27 @@ class FreeSpin(NipModel):
         Raises
         ------
         ParameterError
-            For a given slip ratio of the free roller (it is set by torque balance), for a
+            For a given slip ratio of the free roller other than the torque-free one (within
+            :data:`SLIP_TOLERANCE`: re-resolving a resolved set is allowed), for a
             friction coefficient of zero (no torque: every spin is torque-free), and for
             everything the wrapped model refuses.
         """
         merged = dict(overrides or {})
         merged.update(kwargs)
-        if self.slip_key in merged:
-            raise ParameterError(
-                self.slip_key,
-                merged[self.slip_key],
-                f"free-spin sets {self.slip_key} by torque balance of the freely spinning roller; "
-                f"set {self.inertia_key} (its inertia) instead",
-            )
+        given_slip = merged.pop(self.slip_key, None)
         given_j = {k: merged.pop(k) for k in [self.inertia_key] if k in merged}
         pb = self.base.parameters(merged)
         if np.any(np.asarray(pb.mu) == 0.0):
             raise ParameterError("mu", pb.mu, "free-spin needs mu > 0: without friction no torque sets the spin")
         slip = self.torque_free_slip(pb)
+        if given_slip is not None and not np.allclose(given_slip, slip, rtol=SLIP_TOLERANCE, atol=0.0):
+            raise ParameterError(
+                self.slip_key,
+                given_slip,
+                f"free-spin sets {self.slip_key} by torque balance of the freely spinning roller "
+                f"({self.slip_key} = {_fmt(slip)} here; a resolved parameter set may repeat it): "
+                f"set {self.inertia_key} (its inertia), not the spin",
+            )
         values = dict(pb.items())
         values[self.slip_key] = slip
         values.update(given_j)
@@ -172,7 +177,7 @@ class FreeSpin(NipModel):
         pa = self._align(p, np.empty((*dw.shape, 1))) if extra else p
         slip = np.asarray(pa[self.slip_key]) + dw * np.asarray(pa[self.radius_key]) / np.asarray(pa.v)
         shape = np.shape(slip)
-        values = {k: (np.broadcast_to(v, shape) if np.ndim(v) else v) for k, v in pa.items()}
+        values = {k: (np.array(np.broadcast_to(v, shape)) if np.ndim(v) else v) for k, v in pa.items()}
         values[self.slip_key] = slip
         out = object.__new__(Parameters)
         out.model, out._specs, out._values, out._shape = p.model, p.specs, values, shape
@@ -224,7 +229,9 @@ class FreeSpin(NipModel):
         qdot = np.asarray(qdot, dtype=float)
         shape = np.broadcast_shapes(q.shape, qdot.shape)
         qdot = np.broadcast_to(qdot, shape)
-        return self.spin_parameters(p, qdot[..., -1]), np.broadcast_to(q, shape)[..., :-1], qdot[..., :-1]
+        q = np.broadcast_to(q, shape)
+        # contiguous copies: the faithful models' compiled kernels refuse read-only views
+        return self.spin_parameters(p, qdot[..., -1]), np.array(q[..., :-1]), np.array(qdot[..., :-1])
 
     def nip_state(self, p: Parameters, q: np.ndarray, qdot: np.ndarray, nodes: int = DEFAULT_NODES) -> NipState:
         """The wrapped model's nip state at the spin ``Ω0 + θ̇`` (``θ`` itself enters nothing)."""
@@ -282,3 +289,8 @@ def _slip_at(sin_beta: np.ndarray) -> np.ndarray:
     s2 = np.square(np.asarray(sin_beta, dtype=float))
     c = np.sqrt(1.0 - s2)
     return s2 / ((1.0 + c) * c)
+
+
+def _fmt(value: Any) -> str:
+    arr = np.asarray(value, dtype=float)
+    return f"{float(arr):.10g}" if arr.ndim == 0 else f"[{arr.min():.10g} .. {arr.max():.10g}]"

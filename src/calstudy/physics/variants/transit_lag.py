@@ -50,7 +50,24 @@ LAG_KEY = "lag_factor"
 
 
 def build(model: NipModel) -> NipModel:
-    """``model`` with its nip forces lagged by the transit time: :class:`TransitLag`."""
+    """``model`` with its nip forces lagged by the transit time: :class:`TransitLag`.
+
+    Raises
+    ------
+    ParameterError
+        For a model with a freely spinning roller: lagging its Coulomb friction torque by the
+        transit time closes a delayed loop ``J θ̈(t) = Γ(θ̇(t - τ))`` with ``|∂Γ/∂θ̇| τ / J`` ≈ 90
+        at Table 1 (the torque follows the spin within microseconds, not a transit time); its
+        roots leave the range the continuation and the collocation resolve
+        (``docs/variants-dynamic.md``).
+    """
+    if "free-spin" in getattr(model, "variants", ()):
+        raise ParameterError(
+            "variant",
+            "free-spin+transit-lag",
+            "transit-lag does not combine with free-spin: the lagged friction torque of the free roller is a delayed "
+            "loop far beyond what the delay routes resolve (|dΓ/dΩ| τ / J ≈ 90 at Table 1)",
+        )
     return TransitLag(model)
 
 

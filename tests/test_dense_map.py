@@ -117,9 +117,9 @@ def test_chunks_and_chunk_files_give_the_one_job_map(both_driving, tmp_path) -> 
 def test_missing_or_duplicated_rows_are_refused(both_driving) -> None:
     _, grid, _ = both_driving
     parts = [linear_chunk(grid, i, 3) for i in range(3)]
-    with pytest.raises(ValueError, match="chunks cover .* of 72 grid points"):
+    with pytest.raises(ValueError, match=r"chunks cover .* of 72 grid points"):
         assemble_linear(grid, parts[:2])
-    with pytest.raises(ValueError, match="chunks cover .* of 72 grid points"):
+    with pytest.raises(ValueError, match=r"chunks cover .* of 72 grid points"):
         assemble_linear(grid, [*parts, parts[1]])
 
 

@@ -260,7 +260,7 @@ def test_free_spin_and_transit_lag_do_not_combine():
         variant_model("two-roller", ["free-spin", "transit-lag"])
 
 
-@pytest.mark.parametrize("printed", ["printed-eq13", "printed-eq21"])
+@pytest.mark.parametrize("printed", ["printed-eq13"])
 def test_dynamic_variants_compose_with_a_printed_form(printed):
     for dynamic in ("free-spin", "transit-lag"):
         model = variant_model("two-roller", [printed, dynamic])

@@ -216,7 +216,7 @@ def test_slip_law_is_normal_pressure_plus_coulomb_friction(beta: float, mu: floa
 
 def test_both_slip_paths_use_the_one_slip_law(monkeypatch: pytest.MonkeyPatch) -> None:
     """slip_face_force and slip_two_faces both go through nip.slip_tangent_ratio: replacing it changes both."""
-    from calstudy.physics import nip
+    from calstudy.physics import kernels, nip
 
     model = get_model("two-roller")
     p = model.parameters()
@@ -224,15 +224,17 @@ def test_both_slip_paths_use_the_one_slip_law(monkeypatch: pytest.MonkeyPatch) -
     single = get_model("single-slip")
     ps = single.parameters()
     qs = np.array([1e-6, -1e-6])
-    before = model.nip_forces(p, q, np.zeros(4)), single.nip_forces(ps, qs, np.zeros(2))
     calls = []
 
     def no_friction(sin_beta, cos_beta, mu, sign):
         calls.append(np.shape(sign))
         return sin_beta / cos_beta
 
-    monkeypatch.setattr(nip, "slip_tangent_ratio", no_friction)
-    after = model.nip_forces(p, q, np.zeros(4)), single.nip_forces(ps, qs, np.zeros(2))
+    # the numpy route (the compiled kernel writes the same law in its own loops: tests/test_kernels.py)
+    with kernels.use_kernels(False):
+        before = model.nip_forces(p, q, np.zeros(4)), single.nip_forces(ps, qs, np.zeros(2))
+        monkeypatch.setattr(nip, "slip_tangent_ratio", no_friction)
+        after = model.nip_forces(p, q, np.zeros(4)), single.nip_forces(ps, qs, np.zeros(2))
     assert len(calls) == 3  # two faces of the two-roller nip, one single face
     for b, a in zip(before, after, strict=True):
         assert not np.allclose(b, a, rtol=1e-6)

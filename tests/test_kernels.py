@@ -355,3 +355,21 @@ def test_first_order_kernel_refuses_what_the_nip_forces_refuse() -> None:
     fused = kernels.first_order_kernel(get_model("two-roller"), p, *parts)
     with pytest.raises(ValueError, match=r"\(rows, 8\)"):
         fused(np.zeros((2, 4)))
+
+
+def test_read_only_and_strided_states_take_the_kernel_and_match_numpy() -> None:
+    """States that are read-only or not C-contiguous (views the integrators hand over) still give the numpy forces."""
+    model = get_model("two-roller")
+    p = model.parameters()
+    rng = np.random.default_rng(7)
+    q = 1e-6 * rng.standard_normal((5, 4))
+    qdot = 1e-4 * rng.standard_normal((5, 4))
+    with kernels.use_kernels(False):
+        expected = model.nip_forces(p, q, qdot)
+    frozen, frozen_dot = q.copy(), qdot.copy()
+    frozen.setflags(write=False)
+    frozen_dot.setflags(write=False)
+    strided = np.asfortranarray(q)
+    for a, b in ((frozen, frozen_dot), (strided, qdot)):
+        got = model.nip_forces(p, a, b)
+        assert np.allclose(got, expected, rtol=0.0, atol=1e-12 * np.max(np.abs(expected)))

@@ -397,6 +397,9 @@ def compiled_nip_forces(name: str, p: Parameters, q: np.ndarray, qdot: np.ndarra
     """
     kernel = _kernel("nip_forces")
     n = _DOFS[name]
+    # the kernels have explicit writable C-array signatures: copy read-only or strided input only
+    q = q if q.flags.writeable and q.flags.c_contiguous else np.array(q, dtype=float, order="C")
+    qdot = qdot if qdot.flags.writeable and qdot.flags.c_contiguous else np.array(qdot, dtype=float, order="C")
     if not p.shape and q.shape == qdot.shape:  # one parameter point, states as the integrator passes them
         if q.ndim == 2 and q.shape[1] == n and q.shape[0]:
             return kernel(_MODEL_IDS[name], _point_row(name, p), q, qdot, _rule(name, nodes))

@@ -1,9 +1,26 @@
 """Eigenanalysis of the linearised equations: ``det(λ² M + λ D + K + N) = 0``.
 
-The first-order pencil ``A x = λ B x`` (:meth:`LinearSystem.first_order`) is
-solved as a generalised eigenproblem (LAPACK ``ggev`` through
-:func:`scipy.linalg.eig`, batched over parameter points) with right and left
-eigenvectors; no inverse of ``M`` is formed.
+The first-order pencil ``A x = λ B x`` (:meth:`LinearSystem.first_order`) has
+``B = diag(I, M)``, trivially invertible, so two routes give the same eigenvalues and
+right and left eigenvectors (``method``):
+
+* ``"standard"``: the standard eigenproblem of ``C = B⁻¹ A``, in the scaled coordinates of
+  :func:`_scaling` (``C' = R⁻¹ C R``, a similarity: the same eigenvalues), batched over the
+  parameter points with :func:`numpy.linalg.eig`; the left eigenvectors from the inverse of
+  the right-vector matrix (its rows ``uᵀ`` satisfy ``uᵀ C = λ uᵀ``, so ``yᴴ = uᵀ B⁻¹``, and
+  ``yᴴ B x = uᵀ x = 1``). Only ``M`` (``n × n``) is solved for.
+* ``"pencil"``, the reference: the scaled generalised problem with LAPACK ``ggev`` through
+  :func:`scipy.linalg.eig` (no inverse of ``M``).
+
+``"auto"`` (the default) takes the standard route and hands a point over to the pencil route
+where the standard route's condition numbers say it is not accurate enough: where the largest
+eigenvalue condition number of ``C'``, ``κ' = ‖x'‖ ‖u'‖/|u'ᵀ x'|``, exceeds
+:data:`STANDARD_MAX_CONDITION`. Its eigenvalues carry a first-order round-off of up to
+``ε κ' ‖C'‖``; below the bound that is ``≲ 2e-12 ‖C'‖``, which keeps both routes within
+``1e-10 |λ|`` of each other for eigenvalues down to ``‖C'‖/50`` (``docs/numerics.md`` gives the
+measured differences and the command). Above it — near a Jordan block (a defective double
+eigenvalue, Sec. 2), where ``κ'`` grows without bound — the right-vector matrix is nearly
+singular and the pencil route decides.
 
 Each eigenvalue gets the growth rate ``σ = Re λ`` (1/s), the frequency
 ``Im λ / 2π`` (Hz), the damping ratio ``ζ = -Re λ / |λ|`` and its condition
@@ -24,14 +41,17 @@ Examples
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import scipy.linalg
 
 from calstudy.numerics.linearization import LinearSystem
+from calstudy.physics.parameters import ParameterError
 
 __all__ = [
+    "EIGEN_METHODS",
+    "STANDARD_MAX_CONDITION",
     "EigenTable",
     "Eigenanalysis",
     "eigenanalysis",
@@ -40,6 +60,12 @@ __all__ = [
     "roundoff_tolerance",
 ]
 
+
+#: Values of ``method`` of :func:`eigenanalysis`.
+EIGEN_METHODS = ("auto", "standard", "pencil")
+#: Largest eigenvalue condition number ``κ'`` of the scaled standard problem at which ``"auto"`` keeps the
+#: standard route for a point; above it the point goes to ``ggev`` (module docstring).
+STANDARD_MAX_CONDITION = 1e4
 
 #: Columns of :class:`EigenTable`'s text form: key, heading, number format.
 _TABLE_COLUMNS = (
@@ -100,6 +126,9 @@ class Eigenanalysis:
         Eigenvalue condition numbers ``‖y‖ ‖x‖ / |yᴴ B x|``.
     system
         The linear system analysed.
+    pencil_points
+        Per parameter point (shape ``system.shape``), ``True`` where the pencil route (``ggev``)
+        solved it, ``False`` where the standard route did (module docstring); ``None`` if unknown.
     """
 
     eigenvalues: np.ndarray
@@ -107,6 +136,7 @@ class Eigenanalysis:
     left: np.ndarray
     condition: np.ndarray
     system: LinearSystem
+    pencil_points: np.ndarray | None = None
 
     @property
     def growth_rate(self) -> np.ndarray:
@@ -229,12 +259,11 @@ def _scaling(system: LinearSystem) -> tuple[np.ndarray, np.ndarray]:
     return row, col
 
 
-def eigenanalysis(system: LinearSystem) -> Eigenanalysis:
-    """Solve the generalised eigenproblem of ``system`` with left and right eigenvectors.
+def _pencil_route(system: LinearSystem) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Ordered eigenvalues, normalised right and left vectors and condition numbers by LAPACK ``ggev``.
 
-    The pencil is scaled (:func:`_scaling`) before LAPACK and the eigenvectors
-    are mapped back: with ``A' = L A R``, ``B' = L B R`` the eigenvalues are the
-    same, ``x = R x'`` and ``y = L y'``.
+    The pencil is scaled (:func:`_scaling`) and the eigenvectors are mapped back: with
+    ``A' = L A R``, ``B' = L B R`` the eigenvalues are the same, ``x = R x'`` and ``y = L y'``.
     """
     a, b = system.first_order()
     row, col = _scaling(system)
@@ -257,4 +286,111 @@ def eigenanalysis(system: LinearSystem) -> Eigenanalysis:
     ybx = np.sum(np.conj(left) * bx, axis=-2)  # yᴴ B x per column
     cond = np.linalg.norm(left, axis=-2) * np.linalg.norm(right, axis=-2) / np.abs(ybx)
     left = left / np.conj(ybx)[..., None, :]
-    return Eigenanalysis(eigenvalues=lam, right=right, left=left, condition=cond, system=system)
+    return lam, right, left, cond
+
+
+def _sq(z: np.ndarray) -> np.ndarray:
+    """``|z|²`` elementwise without the square root of :func:`numpy.abs`."""
+    return np.square(z.real) + np.square(z.imag)
+
+
+def _standard_route(system: LinearSystem) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """As :func:`_pencil_route` by the standard problem of ``C' = R⁻¹ B⁻¹ A R``, and the largest ``κ'`` per point.
+
+    ``R = diag(1, ω)`` of :func:`_scaling`: ``C' = [[0, ω I], [-M⁻¹ (K + N)/ω, -M⁻¹ D]]``. LAPACK
+    returns unit right vectors ``x'``, so ``κ'_j = ‖u'_j‖`` with ``u'ᵀ`` the rows of ``V'⁻¹``;
+    ``x = R x'``, ``y = B⁻ᵀ R⁻¹ conj(u')`` with ``yᴴ B x = 1``, then both are normalised as on
+    the pencil route (a right vector scaled by ``α``, its left one by ``1/conj(α)``). A point
+    whose right-vector matrix LAPACK finds exactly singular gets ``κ' = inf``.
+    """
+    n = len(system.dofs)
+    shape = system.shape
+    mass = system.M
+    tr_m = np.trace(mass, axis1=-2, axis2=-1)
+    tr_k = np.abs(np.trace(system.stiffness, axis1=-2, axis2=-1))
+    omega = np.sqrt(np.where(tr_k > 0, tr_k, 1.0) / tr_m)[..., None, None]  # as _scaling
+    m_diag = np.diagonal(mass, axis1=-2, axis2=-1)
+    diagonal = np.array_equal(mass, m_diag[..., :, None] * np.eye(n))
+    c = np.zeros((*shape, 2 * n, 2 * n))
+    c[..., :n, n:] = omega * np.eye(n)
+    if diagonal:
+        c[..., n:, :n] = system.stiffness / (-m_diag[..., :, None] * omega)
+        c[..., n:, n:] = system.D / -m_diag[..., :, None]
+    else:
+        minv = np.linalg.solve(mass, np.concatenate([system.stiffness, system.D], axis=-1))
+        c[..., n:, :n] = -minv[..., :n] / omega
+        c[..., n:, n:] = -minv[..., n:]
+    lam, vec = np.linalg.eig(c)
+    lam, vec = lam.astype(complex, copy=False), vec.astype(complex, copy=False)  # real when every λ is real
+    try:
+        inv = np.linalg.inv(vec)
+    except np.linalg.LinAlgError:
+        inv = np.full_like(vec, np.nan)
+        for idx in np.ndindex(shape):
+            try:
+                inv[idx] = np.linalg.inv(vec[idx])
+            except np.linalg.LinAlgError:
+                pass
+    order = ordered_eigenvalues(lam)
+    lam = np.take_along_axis(lam, order, axis=-1)
+    vec = np.take_along_axis(vec, order[..., None, :], axis=-1)
+    inv = np.take_along_axis(inv, order[..., :, None], axis=-2)
+    inv_sq = _sq(inv)  # |u'_ji|²
+    kappa = np.sqrt(np.max(np.sum(inv_sq, axis=-1), axis=-1))
+    kappa = np.where(np.isnan(kappa), np.inf, kappa)
+    # x = R x': ‖x‖² = ‖x'_q‖² + ω² ‖x'_v‖²; pivot: the largest displacement component
+    w = omega[..., 0]
+    vsq = _sq(vec)
+    norm = np.sqrt(np.sum(vsq[..., :n, :], axis=-2) + np.square(w) * np.sum(vsq[..., n:, :], axis=-2))
+    idx = np.argmax(vsq[..., :n, :], axis=-2)[..., None, :]
+    pivot = np.take_along_axis(vec, idx, axis=-2)[..., 0, :]
+    alpha = np.conj(pivot) / (np.abs(pivot) * norm)  # x = α R x' is the normalised right vector
+    ones = np.ones((*shape, n))
+    col = np.concatenate([ones, w * ones], axis=-1)
+    right = vec * (col[..., :, None] * alpha[..., None, :])
+    # y = B⁻ᵀ R⁻¹ conj(u') / conj(α): with M diagonal the rows of B⁻ᵀ R⁻¹ are 1 (q) and 1/(ω m) (v)
+    if diagonal:
+        rowscale = np.concatenate([ones, 1.0 / (w * m_diag)], axis=-1)
+        left = np.conj(np.swapaxes(inv, -1, -2) * (rowscale[..., :, None] / alpha[..., None, :]))
+        # ‖y‖ ‖x‖/|yᴴ B x| with ‖x‖ = 1 = yᴴ B x: ‖y_j‖² = Σ_i rowscale_i² |u'_ji|² / |α_j|²
+        cond = np.sqrt(np.einsum("...ji,...i->...j", inv_sq, np.square(rowscale))) / np.abs(alpha)
+    else:
+        u = np.conj(np.swapaxes(inv, -1, -2)) / np.conj(alpha)[..., None, :]
+        mt = np.swapaxes(mass, -1, -2).astype(complex)
+        left = np.concatenate([u[..., :n, :], np.linalg.solve(mt, u[..., n:, :] / omega)], axis=-2)
+        cond = np.sqrt(np.sum(_sq(left), axis=-2))
+    return lam, right, left, cond, kappa
+
+
+def eigenanalysis(system: LinearSystem, *, method: str = "auto") -> Eigenanalysis:
+    """Solve the eigenproblem of ``system`` with left and right eigenvectors.
+
+    ``method``: ``"auto"`` (standard route, points with ``κ' >`` :data:`STANDARD_MAX_CONDITION`
+    handed over to the pencil route), ``"standard"`` or ``"pencil"`` only (module docstring).
+
+    Raises
+    ------
+    ParameterError
+        ``method`` not one of :data:`EIGEN_METHODS`.
+    """
+    if method not in EIGEN_METHODS:
+        raise ParameterError("method", method, f"method must be one of {', '.join(EIGEN_METHODS)}")
+    shape = system.shape
+    if method == "pencil":
+        lam, right, left, cond = _pencil_route(system)
+        pencil = np.ones(shape, dtype=bool)
+    else:
+        lam, right, left, cond, kappa = _standard_route(system)
+        pencil = ~(kappa <= STANDARD_MAX_CONDITION) if method == "auto" else np.zeros(shape, dtype=bool)
+        if np.any(pencil):
+            if shape:
+                lam[pencil], right[pencil], left[pencil], cond[pencil] = _pencil_route(_subsystem(system, pencil))
+            else:
+                lam, right, left, cond = _pencil_route(system)
+    return Eigenanalysis(eigenvalues=lam, right=right, left=left, condition=cond, system=system, pencil_points=pencil)
+
+
+def _subsystem(system: LinearSystem, mask: np.ndarray) -> LinearSystem:
+    """The points of ``system`` where ``mask`` holds, as a flat stack (the matrices only)."""
+    pick = {key: getattr(system, key)[mask] for key in ("M", "D", "K", "N")}
+    return replace(system, jacobian_error=system.jacobian_error[mask], **pick)

@@ -63,6 +63,15 @@ def _scalars(temporal, entity: str) -> np.ndarray:
     return np.array(temporal[entity]["Scalars:scalars"], dtype=float)
 
 
+def _frames(ds, temporal, entity: str = "rollers/circles") -> np.ndarray:
+    """Dataset sample index of each 2D frame (frames are drawn at dataset samples, fewer than all of them)."""
+    t_ns = np.round(ds["time"].values * 1e9).astype(np.int64)
+    frames = np.array(temporal[entity]["sim_time"], dtype=np.int64)
+    index = np.searchsorted(t_ns, frames)
+    assert np.array_equal(t_ns[index], frames), "a 2D frame at a time that is not a sample of the dataset"
+    return index
+
+
 @pytest.fixture(scope="module")
 def written(tmp_path_factory):
     """A two-roller trajectory that lifts off the paper for part of the time, and its recording."""
@@ -118,7 +127,11 @@ def test_roller_circles_are_drawn_at_the_exaggerated_centres(written):
     lower = np.stack([factor * q[:, 2], -(p["r2"] + p["h0"] / 2) - factor * q[:, 3]], axis=-1)
     expected = np.stack([upper, lower], axis=1) * [1.0, -1.0]
     centres = np.array(temporal["rollers/circles"]["Ellipses2D:centers"], dtype=float)
-    np.testing.assert_allclose(centres, expected, rtol=2**-23, atol=1e-9)  # float32 positions
+    frames = _frames(ds, temporal)
+    np.testing.assert_allclose(centres, expected[frames], rtol=2**-23, atol=1e-9)  # float32 positions
+    # at most SCENE_RATE frames per second of simulation time (the first sample of each 1/SCENE_RATE slot)
+    slots = np.floor(ds["time"].values[frames] * recording.SCENE_RATE)
+    assert np.all(np.diff(slots) >= 1) and len(frames) == len(np.unique(np.floor(ds["time"].values * recording.SCENE_RATE)))
     half = np.array(static["rollers/circles"]["Ellipses2D:half_sizes"][0], dtype=float)
     np.testing.assert_allclose(half, [[p["r1"]] * 2, [p["r2"]] * 2], rtol=2**-23)
 
@@ -139,10 +152,13 @@ def test_exaggeration_and_versions_are_stated_in_the_recording(written):
 def test_nip_view_shows_the_paper_leaving_with_h_min(written):
     # The drawn outline's downstream end is h_min apart (stretched by the thickness scale stated in the text).
     ds, _, _, temporal, static = written
+    # nip/lines holds, per frame, the strips paper outline, roller surfaces, nip entry, narrowest point.
     scale = _one(static, "__properties/calstudy", "thickness_scale")
-    outlines = temporal["nip/paper"]["LineStrips2D:strips"]
-    for i in range(0, ds.sizes["time"], 5):
-        outline = np.array(outlines[i][0], dtype=float)
+    assert static["nip/lines"]["LineStrips2D:labels"][0] == ["paper", "upper", "lower", "nip entry", "narrowest point"]
+    rows = temporal["nip/lines"]["LineStrips2D:strips"]
+    for row, i in zip(rows, _frames(ds, temporal, "nip/lines"), strict=True):
+        assert len(row) == 5
+        outline = np.array(row[0], dtype=float)
         n = (len(outline) - 1) // 2
         # Downstream ends of the upper face (index n - 1) and of the lower face (index n, listed backwards);
         # Rerun's y points down, so the lower face has the larger y.
@@ -229,17 +245,19 @@ def test_single_roller_recording(tmp_path):
     np.testing.assert_array_equal(_scalars(temporal, "q"), ds["q"].values)
     p = json.loads(ds.attrs["parameters"])
     centres = np.array(temporal["rollers/circles"]["Ellipses2D:centers"], dtype=float)[:, 0, :]
-    expected = np.stack([factor * ds["q"].values[:, 0], -(p["r"] + p["h0"] + factor * ds["q"].values[:, 1])], axis=-1)
+    q = ds["q"].values[_frames(ds, temporal)]
+    expected = np.stack([factor * q[:, 0], -(p["r"] + p["h0"] + factor * q[:, 1])], axis=-1)
     np.testing.assert_allclose(centres, expected, rtol=2**-23, atol=1e-9)
 
 
 def test_scene_every_thins_out_the_2d_views_only(tmp_path):
     ds = synthetic_trajectory(duration=0.02)
     path = tmp_path / "thin.rrd"
-    write_recording(ds, path, scene_every=4)
+    write_recording(ds, path, scene_every=4, scene_rate=None)  # without the frame-rate cap: every 4th sample
     temporal, _ = _read(path)
     assert len(temporal["q"]["sim_time"]) == ds.sizes["time"]
     assert temporal["rollers/circles"]["sim_time"] == temporal["q"]["sim_time"][::4]
+    assert temporal["nip/lines"]["sim_time"] == temporal["q"]["sim_time"][::4]
     with pytest.raises(ValueError, match="scene_every"):
         write_recording(ds, tmp_path / "bad.rrd", scene_every=0)
 
@@ -278,7 +296,7 @@ def test_failure_while_logging_leaves_no_file_and_keeps_an_existing_one(tmp_path
     def boom(*args, **kwargs):
         raise RuntimeError("disk full")
 
-    monkeypatch.setattr(recording, "_log", boom)
+    monkeypatch.setattr(recording, "_log_frames", boom)
     with pytest.raises(RuntimeError, match="disk full"):
         write_recording(ds, path)
     assert path.read_bytes() == before

@@ -106,7 +106,9 @@ import json
 import math
 import os
 import uuid
+from dataclasses import dataclass, fields
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import rerun as rr
@@ -116,14 +118,33 @@ import xarray as xr
 from calstudy import __version__
 from calstudy.data.atomic import fsync_directory, fsync_file
 from calstudy.data.schema import DatasetFormatError
-from calstudy.presentation.scene import Scene, default_exaggeration, layout_from_trajectory, scene
+from calstudy.presentation.scene import RollerLayout, Scene, default_exaggeration, layout_from_trajectory, scene
 
-__all__ = ["PLAYBACK_SPEED", "TIMELINE", "TrajectoryFormatError", "check_trajectory", "recording_id", "write_recording"]
+__all__ = [
+    "CHUNK_ROWS",
+    "PLAYBACK_SPEED",
+    "SCENE_RATE",
+    "SERIES_BINS",
+    "TIMELINE",
+    "RecordingWriter",
+    "TrajectoryFormatError",
+    "check_trajectory",
+    "extrema_indices",
+    "recording_id",
+    "write_recording",
+]
 
 #: Name of the simulation-time timeline.
 TIMELINE = "sim_time"
 #: Playback speed of the embedded time panel (slow motion).
 PLAYBACK_SPEED = 0.05
+#: Display bins of each time series over a run: a bin keeps each series' minimum and maximum sample.
+SERIES_BINS = 1000
+#: 2D frames per second of simulation time, at most: 15 frames per second of playback at PLAYBACK_SPEED.
+SCENE_RATE = 300.0
+#: Frames per chunk of the 2D entities: ``rerun rrd verify`` takes a time that grows with the square of
+#: a line-strip chunk's rows (``docs/recordings.md``), so long runs are sent in chunks of this many frames.
+CHUNK_ROWS = 256
 #: Variables of a trajectory dataset and their dimensions.
 TRAJECTORY_VARIABLES: dict[str, tuple[str, ...]] = {
     "q": ("time", "dof"),
@@ -290,15 +311,67 @@ def _blueprint(trajectory: xr.Dataset, sc: Scene) -> rrb.Blueprint:
     )
 
 
-def _series(
-    rec: rr.RecordingStream, entity: str, index: rr.TimeColumn, values: np.ndarray, names: list[str], colours: list, **style
-) -> None:
-    """Log ``values`` ``(T, m)`` as ``m`` series of one entity (float64, as given)."""
-    values = np.asarray(values, dtype=np.float64)
-    n_t, m = values.shape
-    rec.log(entity, rr.SeriesLines(names=names, colors=colours, **style), static=True)
-    columns = rr.Scalars.columns(scalars=values.reshape(-1))
-    rec.send_columns(entity, indexes=[index], columns=columns.partition([m] * n_t) if m > 1 else columns)
+def extrema_indices(bins: np.ndarray, values: np.ndarray) -> np.ndarray:
+    """Indices of the samples a viewer needs: per display bin, each column's minimum and maximum sample.
+
+    ``bins`` (``(T,)``, non-decreasing integers) assigns each sample to a display bin; ``values``
+    is ``(T,)`` or ``(T, m)``. A bin with at most two samples keeps all of them; otherwise the
+    samples holding each column's minimum and maximum in the bin are kept (the union over the
+    columns, so that the rows of one entity share their times). Returns the sorted indices.
+
+    >>> extrema_indices(np.array([0, 0, 0, 0, 1, 1, 2]), np.array([3.0, 1.0, 4.0, 2.0, 5.0, 9.0, 2.0]))
+    array([1, 2, 4, 5, 6])
+    """
+    bins = np.asarray(bins)
+    n = len(bins)
+    if n == 0:
+        return np.zeros(0, dtype=np.int64)
+    values = np.asarray(values, dtype=float).reshape(n, -1)
+    starts = np.flatnonzero(np.r_[True, bins[1:] != bins[:-1]])
+    counts = np.diff(np.r_[starts, n])
+    keep = np.repeat(counts <= 2, counts)
+    last = starts + counts - 1
+    for column in values.T:
+        order = np.lexsort((column, bins))  # bins first, then the value: each bin's samples in value order
+        keep[order[starts]] = True
+        keep[order[last]] = True
+    return np.flatnonzero(keep)
+
+
+@dataclass
+class _Samples:
+    """The recorded variables of consecutive samples, numpy arrays with time first."""
+
+    t: np.ndarray
+    q: np.ndarray
+    qdot: np.ndarray
+    nip_force: np.ndarray
+    s_stick_fraction: np.ndarray
+    in_contact: np.ndarray
+    h_min: np.ndarray
+    s_hat: np.ndarray
+
+    @classmethod
+    def of(cls, ds: xr.Dataset) -> _Samples:
+        return cls(
+            t=np.asarray(ds["time"].values, dtype=float),
+            q=ds["q"].transpose("time", "dof").values,
+            qdot=ds["qdot"].transpose("time", "dof").values,
+            nip_force=ds["nip_force"].transpose("time", "dof").values,
+            s_stick_fraction=ds["s_stick_fraction"].transpose("time", "roller").values,
+            in_contact=np.asarray(ds["in_contact"].values),
+            h_min=np.asarray(ds["h_min"].values, dtype=float),
+            s_hat=np.asarray(ds["s_hat"].values, dtype=float),
+        )
+
+    def take(self, index: np.ndarray | slice) -> _Samples:
+        return _Samples(**{f.name: getattr(self, f.name)[index] for f in fields(self)})
+
+    @staticmethod
+    def join(a: _Samples | None, b: _Samples) -> _Samples:
+        if a is None or len(a.t) == 0:
+            return b
+        return _Samples(**{f.name: np.concatenate([getattr(a, f.name), getattr(b, f.name)]) for f in fields(b)})
 
 
 def _time_index(t: np.ndarray) -> rr.TimeColumn:
@@ -307,13 +380,231 @@ def _time_index(t: np.ndarray) -> rr.TimeColumn:
     return rr.TimeColumn(TIMELINE, duration=ns.astype("timedelta64[ns]"))
 
 
-def _log(rec: rr.RecordingStream, trajectory: xr.Dataset, sc: Scene) -> None:
-    index = _time_index(trajectory["time"].values)
+def _send_scalars(rec: rr.RecordingStream, entity: str, t: np.ndarray, values: np.ndarray) -> None:
+    """Log ``values`` ``(T, m)`` (float64, as given) at times ``t`` as ``m`` series of one entity."""
+    values = np.asarray(values, dtype=np.float64)
+    if len(t) == 0:
+        return
+    n_t, m = values.shape
+    columns = rr.Scalars.columns(scalars=values.reshape(-1))
+    rec.send_columns(entity, indexes=[_time_index(t)], columns=columns.partition([m] * n_t) if m > 1 else columns)
+
+
+class RecordingWriter:
+    """A Rerun recording of one trajectory, written block by block (to a file, a viewer, or both).
+
+    The first :meth:`write_block` sets the recording up (blueprint, the exaggeration and the
+    thickness scale if not given, static geometry, properties) from the first block; every
+    block is then logged as it comes, decimated for the viewer:
+
+    * **time series**: display bins of width ``duration / series_bins`` from ``t = 0``; a bin
+      with more than two samples keeps, per entity, the samples holding each series' minimum
+      and maximum (:func:`extrema_indices`; the values are the dataset's, bit for bit, at the
+      dataset's times). A bin that a block leaves unfinished waits for the next block, so the
+      result does not depend on how the run is cut into blocks.
+    * **2D views**: every ``scene_every``-th sample, at most one per ``1/scene_rate`` seconds of
+      simulation time (the first sample of each slot), sent in chunks of at most
+      :data:`CHUNK_ROWS` frames.
+    * the orbit (thin lines in the rollers view) is the path of the drawn centres, logged on
+      :meth:`close`.
+
+    After each block the stream is flushed: a file then holds every block written so far (a
+    killed run leaves the blocks before the kill, without the footer that :meth:`close` writes).
+
+    Parameters
+    ----------
+    sinks
+        Where to write: ``rr.FileSink(path)``, ``rr.GrpcSink(url)`` (a running viewer), or both.
+    duration
+        Simulation time the run will cover (s): sets the display bins; ``None``: no decimation
+        of the time series.
+    exaggeration, thickness_scale, scene_every, application_id
+        As in :func:`write_recording`; ``exaggeration=None`` is chosen from the first block.
+    series_bins, scene_rate
+        Display bins over ``duration``; 2D frames per second of simulation time at most
+        (``None``: every ``scene_every``-th sample).
+    """
+
+    def __init__(
+        self,
+        *sinks: Any,
+        duration: float | None,
+        exaggeration: float | None = None,
+        thickness_scale: float | None = None,
+        scene_every: int = 1,
+        series_bins: int = SERIES_BINS,
+        scene_rate: float | None = SCENE_RATE,
+        application_id: str = "calstudy",
+    ) -> None:
+        for key, value in (("scene_every", scene_every), ("series_bins", series_bins)):
+            if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < 1:
+                raise ValueError(f"{key} = {value!r}: must be an integer >= 1")
+        for key, value in (("duration", duration), ("scene_rate", scene_rate)):
+            if value is not None and not (math.isfinite(value) and value >= 0.0):
+                raise ValueError(f"{key} = {value!r}: must be a finite number >= 0 (s, 1/s) or None")
+        self._sinks = sinks
+        self._application_id = application_id
+        self._bin_width = duration / series_bins if duration else 0.0
+        self._scene_every = int(scene_every)
+        self._scene_rate = scene_rate or None
+        self._exaggeration = exaggeration
+        self._thickness_scale = thickness_scale
+        self._rec: rr.RecordingStream | None = None
+        self._layout: RollerLayout | None = None
+        self._pending: _Samples | None = None  # samples of the display bin the last block left open
+        self._next_index = 0  # sample number of the next block's first sample
+        self._last_slot = -1  # frame slot of the last 2D frame
+        self._orbit: list[np.ndarray] = []
+        self._styled: set[str] = set()
+        self._closed = False
+        self.blocks = 0
+        self.last_time = math.nan
+
+    @property
+    def exaggeration(self) -> float:
+        """The exaggeration factor of the rollers view (known after the first block)."""
+        if self._exaggeration is None:
+            raise RuntimeError("the exaggeration factor is chosen from the first block: write a block first")
+        return float(self._exaggeration)
+
+    def _start(self, block: xr.Dataset, samples: _Samples) -> None:
+        self._layout = layout_from_trajectory(block)
+        if self._exaggeration is None:  # from every sample of the first block, also when the scene is thinned out
+            self._exaggeration = default_exaggeration(self._layout, samples.q)
+        sc = scene(block, exaggeration=self._exaggeration, thickness_scale=self._thickness_scale)
+        self._thickness_scale = sc.nip.thickness_scale
+        rec = rr.RecordingStream(self._application_id, recording_id=recording_id(block), send_properties=False)
+        self._rec = rec
+        rec.set_sinks(*self._sinks, default_blueprint=_blueprint(block, sc))
+        rec.send_recording_name(_run_name(block))
+        _log_static(rec, block, sc)
+
+    def write_block(self, block: xr.Dataset, *, last: bool = False) -> None:
+        """Log the next samples of the run (a trajectory dataset whose times follow the previous block's).
+
+        ``last=True``: the run ends with this block (its open display bin is logged with it, not as
+        a chunk of its own on :meth:`close`).
+        """
+        if self._closed:
+            raise RuntimeError("write_block after close()")
+        check_trajectory(block)
+        samples = _Samples.of(block)
+        if self._rec is None:
+            self._start(block, samples)
+        elif not samples.t[0] > self.last_time:
+            raise TrajectoryFormatError(
+                f"block starts at time {samples.t[0]!r} s, not after the previous block's last time {self.last_time!r} s"
+            )
+        rec = self._rec
+        assert rec is not None and self._layout is not None
+        # -- time series: complete display bins now, the open one with the next block ------------
+        joined = _Samples.join(self._pending, samples)
+        bins = np.floor(joined.t / self._bin_width).astype(np.int64) if self._bin_width else np.arange(len(joined.t))
+        open_from = len(bins) if last else int(np.searchsorted(bins, bins[-1]))
+        done, self._pending = joined.take(slice(0, open_from)), joined.take(slice(open_from, None))
+        self._log_series(rec, done, bins[:open_from])
+        # -- 2D views --------------------------------------------------------------------------
+        index = self._next_index + np.arange(len(samples.t))
+        candidates = np.flatnonzero(index % self._scene_every == 0)
+        if self._scene_rate:
+            slots = np.floor(samples.t[candidates] * self._scene_rate).astype(np.int64)
+            first = np.r_[True, slots[1:] != slots[:-1]] & (slots > self._last_slot)
+            candidates, slots = candidates[first], slots[first]
+            if len(slots):
+                self._last_slot = int(slots[-1])
+        if len(candidates):
+            frames = block.isel(time=candidates)
+            sc = scene(frames, exaggeration=self._exaggeration, thickness_scale=self._thickness_scale)
+            for a in range(0, len(candidates), CHUNK_ROWS):
+                _log_frames(rec, sc, slice(a, a + CHUNK_ROWS))
+            self._orbit.append(sc.rollers.centres)
+        self._next_index += len(samples.t)
+        self.last_time = float(samples.t[-1])
+        self.blocks += 1
+        rec.flush()
+
+    def _log_series(self, rec: rr.RecordingStream, s: _Samples, bins: np.ndarray) -> None:
+        if len(s.t) == 0:
+            return
+
+        def send(entity: str, values: np.ndarray, present: np.ndarray | None = None) -> None:
+            t, b = s.t, bins
+            if present is not None:
+                t, b, values = t[present], b[present], values[present]
+            keep = extrema_indices(b, values)
+            _send_scalars(rec, entity, t[keep], values.reshape(len(t), -1)[keep])
+
+        send("q", s.q)
+        send("qdot", s.qdot)
+        for j, d in enumerate(_DOFS[len(self._layout.names)]):
+            send(f"nip_force/{d}", s.nip_force[:, j : j + 1])
+        # s_stick/s_hat exists only while the roller touches the paper (NaN in the dataset otherwise, and
+        # always for the sticking models): logged per roller at those times only, so that a recording holds
+        # no NaN (`rerun rrd compare` counts NaN != NaN as a difference, even against the same file).
+        for i, r in enumerate(self._layout.names):
+            present = np.isfinite(s.s_stick_fraction[:, i])
+            if not np.any(present):
+                continue
+            entity = f"regime/s_stick_fraction/{r}"
+            if entity not in self._styled:
+                _series_style(rec, entity, [f"s_stick/s_hat {r}"], [_ROLLER_COLOURS[r]])
+                self._styled.add(entity)
+            send(entity, s.s_stick_fraction[:, i : i + 1], present)
+        send("regime/in_contact", s.in_contact.astype(np.float64)[:, None])
+        send("nip_geometry/h_min", s.h_min[:, None])
+        send("nip_geometry/s_hat", s.s_hat[:, None])
+
+    def close(self) -> None:
+        """Log the open display bin and the orbit, flush, write the footer and disconnect."""
+        if self._closed:
+            return
+        self._closed = True
+        rec = self._rec
+        if rec is None:
+            return
+        try:
+            if self._pending is not None and len(self._pending.t):
+                b = np.floor(self._pending.t / self._bin_width).astype(np.int64) if self._bin_width else None
+                self._log_series(rec, self._pending, b if b is not None else np.arange(len(self._pending.t)))
+                self._pending = None
+            if self._orbit:
+                centres = np.concatenate(self._orbit)
+                k = centres.shape[1]
+                colours = [_ROLLER_COLOURS[r] for r in self._layout.names]
+                rec.log(
+                    "rollers/orbit",
+                    rr.LineStrips2D([_screen(centres[:, i, :]) for i in range(k)], colors=colours, radii=_THIN),
+                    static=True,
+                )
+            rec.flush()
+        finally:
+            rec.disconnect()
+
+    def abort(self) -> None:
+        """Disconnect without logging what is still open (after an error)."""
+        self._closed = True
+        if self._rec is not None:
+            self._rec.disconnect()
+
+    def __enter__(self) -> RecordingWriter:
+        return self
+
+    def __exit__(self, exc_type, exc, tb) -> None:
+        if exc_type is None:
+            self.close()
+        else:
+            self.abort()
+
+
+def _series_style(rec: rr.RecordingStream, entity: str, names: list[str], colours: list, **style) -> None:
+    rec.log(entity, rr.SeriesLines(names=names, colors=colours, **style), static=True)
+
+
+def _log_static(rec: rr.RecordingStream, trajectory: xr.Dataset, sc: Scene) -> None:
+    """Everything that does not change along the run: text, properties, series styles, steady geometry."""
     dofs = [str(d) for d in trajectory["dof"].values]
     rollers = [str(r) for r in trajectory["roller"].values]
     k = len(rollers)
-
-    # -- about --------------------------------------------------------------
     rec.log("info", rr.TextDocument(_about(trajectory, sc), media_type=rr.MediaType.MARKDOWN), static=True)
     c = trajectory.calstudy
     rec.send_property(
@@ -330,117 +621,85 @@ def _log(rec: rr.RecordingStream, trajectory: xr.Dataset, sc: Scene) -> None:
             parameters=json.dumps(c.parameters),
         ),
     )
-
-    # -- time series --------------------------------------------------------
-    # q and q̇: one entity per quantity, one series per degree of freedom; nip
-    # forces: one entity per degree of freedom (each gets its own plot, since
-    # the steady part dwarfs the dynamic one).
+    # q and q̇: one entity per quantity, one series per degree of freedom; nip forces: one entity
+    # per degree of freedom (each gets its own plot, since the steady part dwarfs the dynamic one).
     minmax = rr.components.AggregationPolicy.MinMax
     for var, prefix in (("q", ""), ("qdot", "d/dt ")):
-        _series(
-            rec,
-            var,
-            index,
-            trajectory[var].transpose("time", "dof").values,
-            [f"{prefix}{d}" for d in dofs],
-            [_DOF_COLOURS[d] for d in dofs],
-            aggregation_policy=minmax,
-        )
-    forces = trajectory["nip_force"].transpose("time", "dof").values
-    for j, d in enumerate(dofs):
-        _series(rec, f"nip_force/{d}", index, forces[:, j : j + 1], [f"Q_{d}"], [_DOF_COLOURS[d]], aggregation_policy=minmax)
-    # s_stick/s_hat exists only while the roller touches the paper (NaN in the dataset otherwise, and
-    # always for the sticking models): logged per roller at those times only, so that a recording holds
-    # no NaN (`rerun rrd compare` counts NaN != NaN as a difference, even against the same file).
-    frac = trajectory["s_stick_fraction"].transpose("time", "roller").values
-    t = trajectory["time"].values
-    for i, r in enumerate(rollers):
-        present = np.isfinite(frac[:, i])
-        if np.any(present):
-            _series(
-                rec,
-                f"regime/s_stick_fraction/{r}",
-                _time_index(t[present]),
-                frac[present, i : i + 1],
-                [f"s_stick/s_hat {r}"],
-                [_ROLLER_COLOURS[r]],
-            )
-    _series(
-        rec,
-        "regime/in_contact",
-        index,
-        trajectory["in_contact"].values[:, None],
-        ["in contact"],
-        [(0, 0, 0)],
-        interpolation_mode=rr.components.InterpolationMode.StepAfter,
-    )
-    _series(rec, "nip_geometry/h_min", index, trajectory["h_min"].values[:, None], ["h_min"], [_NIP])
-    _series(rec, "nip_geometry/s_hat", index, trajectory["s_hat"].values[:, None], ["s_hat"], [_NIP])
+        _series_style(rec, var, [f"{prefix}{d}" for d in dofs], [_DOF_COLOURS[d] for d in dofs], aggregation_policy=minmax)
+    for d in dofs:
+        _series_style(rec, f"nip_force/{d}", [f"Q_{d}"], [_DOF_COLOURS[d]], aggregation_policy=minmax)
+    # (s_stick/s_hat: styled with its first value, RecordingWriter._log_series)
+    step = rr.components.InterpolationMode.StepAfter
+    _series_style(rec, "regime/in_contact", ["in contact"], [(0, 0, 0)], interpolation_mode=step)
+    _series_style(rec, "nip_geometry/h_min", ["h_min"], [_NIP])
+    _series_style(rec, "nip_geometry/s_hat", ["s_hat"], [_NIP])
 
-    # -- rollers view (exaggerated displacements) ----------------------------
-    index = _time_index(sc.time)
-    n_t = len(sc.time)
+    # rollers view: steady circles and the paper (static); moving circles with the line of centres (styles)
     rv = sc.rollers
     colours = [_ROLLER_COLOURS[r] for r in rollers]
     half = np.repeat(rv.radii[:, None], 2, axis=1)
     rec.log(
         "rollers/steady",
         rr.Ellipses2D(centers=_screen(rv.steady_centres), half_sizes=half, colors=[_STEADY] * k, line_radii=_THIN),
-        static=True,
-    )
-    rec.log("rollers/paper", rr.LineStrips2D([_screen(rv.paper)], colors=[_PAPER], radii=_LINE), static=True)
-    rec.log(
-        "rollers/orbit",
-        rr.LineStrips2D([_screen(rv.centres[:, i, :]) for i in range(k)], colors=colours, radii=_THIN),
+        rr.LineStrips2D([_screen(rv.paper)], colors=[_PAPER], radii=_LINE),
         static=True,
     )
     rec.log(
         "rollers/circles",
         rr.Ellipses2D.from_fields(half_sizes=half, colors=colours, line_radii=_LINE, labels=rollers),
+        rr.LineStrips2D.from_fields(colors=[_NIP], radii=_THIN),
         static=True,
     )
+    # nip view: one entity, its strips in a fixed order (paper outline, roller surfaces, nip marks)
+    labels = ["paper", *rollers, "nip entry", "narrowest point"]
+    rec.log(
+        "nip/lines",
+        rr.LineStrips2D.from_fields(
+            colors=[_PAPER, *colours, _NIP, _NIP], radii=[_LINE] * (1 + k) + [_THIN] * 2, labels=labels
+        ),
+        static=True,
+    )
+    rec.log("nip/sticking", rr.Points2D.from_fields(radii=_DOT), static=True)
+
+
+def _log_frames(rec: rr.RecordingStream, sc: Scene, rows: slice) -> None:
+    """Send the 2D frames ``rows`` of a scene (one chunk per entity)."""
+    times = sc.time[rows]
+    n_t = len(times)
+    if n_t == 0:
+        return
+    index = _time_index(times)
+    rv, nv = sc.rollers, sc.nip
+    k = rv.centres.shape[1]
+    y = nv.thickness_scale
     rec.send_columns(
         "rollers/circles",
         indexes=[index],
-        columns=rr.Ellipses2D.columns(centers=_screen(rv.centres).reshape(-1, 2)).partition([k] * n_t),
+        columns=[
+            *rr.Ellipses2D.columns(centers=_screen(rv.centres[rows]).reshape(-1, 2)).partition([k] * n_t),
+            *rr.LineStrips2D.columns(strips=_screen(rv.line_of_centres[rows])),
+        ],
     )
-    rec.log("rollers/line_of_centres", rr.LineStrips2D.from_fields(colors=[_NIP], radii=_THIN), static=True)
+    paper = _screen(nv.paper[rows], y)
+    surfaces = _screen(nv.surfaces[rows], y)
+    marks = _screen(nv.nip_marks[rows], y)
+    strips = []
+    for i in range(n_t):
+        strips += [paper[i], *surfaces[i], *marks[i]]
     rec.send_columns(
-        "rollers/line_of_centres", indexes=[index], columns=rr.LineStrips2D.columns(strips=_screen(rv.line_of_centres))
+        "nip/lines", indexes=[index], columns=rr.LineStrips2D.columns(strips=strips).partition([1 + k + 2] * n_t)
     )
-
-    # -- nip view (true geometry, heights stretched) -------------------------
-    nv = sc.nip
-    y = nv.thickness_scale
-    rec.log("nip/paper", rr.LineStrips2D.from_fields(colors=[_PAPER], radii=_LINE, labels=["paper"]), static=True)
-    rec.send_columns("nip/paper", indexes=[index], columns=rr.LineStrips2D.columns(strips=_screen(nv.paper, y)))
-    rec.log("nip/surfaces", rr.LineStrips2D.from_fields(colors=colours, radii=_LINE, labels=rollers), static=True)
-    rec.send_columns(
-        "nip/surfaces",
-        indexes=[index],
-        columns=rr.LineStrips2D.columns(strips=_screen(nv.surfaces, y).reshape(n_t * k, -1, 2)).partition([k] * n_t),
-    )
-    rec.log(
-        "nip/marks",
-        rr.LineStrips2D.from_fields(colors=[_NIP], radii=_THIN, labels=["nip entry", "narrowest point"]),
-        static=True,
-    )
-    rec.send_columns(
-        "nip/marks",
-        indexes=[index],
-        columns=rr.LineStrips2D.columns(strips=_screen(nv.nip_marks, y).reshape(n_t * 2, 2, 2)).partition([2] * n_t),
-    )
-    for i, r in enumerate(rollers):
-        points = nv.sticking[:, i, :]
-        present = np.all(np.isfinite(points), axis=-1)
-        if not np.any(present):
-            continue
-        entity = f"nip/sticking/{r}"
-        rec.log(entity, rr.Points2D.from_fields(colors=[colours[i]], radii=_DOT, labels=[f"sticking point {r}"]), static=True)
+    points = nv.sticking[rows]  # (T, k, 2), NaN where a roller has no sticking point
+    present = np.all(np.isfinite(points), axis=-1)
+    if np.any(present):
+        colours = np.array([_ROLLER_COLOURS[r] for r in sc.layout.names], dtype=np.uint8)
+        counts = present.sum(axis=1).astype(np.int32)
         rec.send_columns(
-            entity,
+            "nip/sticking",
             indexes=[index],
-            columns=rr.Points2D.columns(positions=_screen(points[present], y)).partition(present.astype(np.int32)),
+            columns=rr.Points2D.columns(
+                positions=_screen(points[present], y), colors=np.broadcast_to(colours, (n_t, k, 3))[present]
+            ).partition(counts),
         )
 
 
@@ -452,8 +711,12 @@ def write_recording(
     application_id: str = "calstudy",
     thickness_scale: float | None = None,
     scene_every: int = 1,
+    series_bins: int = SERIES_BINS,
+    scene_rate: float | None = SCENE_RATE,
 ) -> float:
-    """Write a Rerun recording of a trajectory dataset to ``path`` (atomically); return the exaggeration.
+    """Write a Rerun recording of a whole trajectory dataset to ``path`` (atomically); return the exaggeration.
+
+    The :class:`RecordingWriter` with the whole trajectory as its one block.
 
     Parameters
     ----------
@@ -474,9 +737,12 @@ def write_recording(
         Vertical stretch of the nip view; ``None``: ``h1`` drawn as 1/5 of
         the steady nip length.
     scene_every
-        Draw the 2D views at every ``scene_every``-th sample only (the time
-        series keep every sample). The 2D views are about 60 % of the file
-        (a two-roller run: ~0.75 kB per sample in all, ~0.45 kB of it 2D).
+        Draw the 2D views at every ``scene_every``-th sample only (then at most ``scene_rate``
+        frames per second of simulation time).
+    series_bins
+        Display bins of the time series over the run (:class:`RecordingWriter`).
+    scene_rate
+        2D frames per second of simulation time at most; ``None``: every ``scene_every``-th sample.
 
     Returns
     -------
@@ -490,28 +756,29 @@ def write_recording(
         the message); no file is written.
     """
     check_trajectory(trajectory)
-    if isinstance(scene_every, bool) or not isinstance(scene_every, int | np.integer) or scene_every < 1:
-        raise ValueError(f"scene_every = {scene_every!r}: must be an integer >= 1")
-    if exaggeration is None:  # from every sample, also when the scene is thinned out
-        exaggeration = default_exaggeration(layout_from_trajectory(trajectory), trajectory["q"].transpose("time", "dof").values)
-    sc = scene(trajectory.isel(time=slice(None, None, scene_every)), exaggeration=exaggeration, thickness_scale=thickness_scale)
-    blueprint = _blueprint(trajectory, sc)
+    t = np.asarray(trajectory["time"].values, dtype=float)
+    writer_options = {
+        "duration": float(t[-1] - min(t[0], 0.0)),
+        "exaggeration": exaggeration,
+        "thickness_scale": thickness_scale,
+        "scene_every": scene_every,
+        "series_bins": series_bins,
+        "scene_rate": scene_rate,
+        "application_id": application_id,
+    }
     target = Path(path)
-    target.parent.mkdir(parents=True, exist_ok=True)
     # Rerun creates the file itself (normal permissions); the name is unique to this call.
     tmp = target.with_name(f".{target.name}.{uuid.uuid4().hex}.tmp")
-    rec = rr.RecordingStream(application_id, recording_id=recording_id(trajectory), send_properties=False)
+    writer = RecordingWriter(rr.FileSink(str(tmp)), **writer_options)  # checks the options before any file exists
+    target.parent.mkdir(parents=True, exist_ok=True)
     try:
-        rec.save(tmp, default_blueprint=blueprint)
-        rec.send_recording_name(_run_name(trajectory))
-        _log(rec, trajectory, sc)
-        rec.flush()
-        rec.disconnect()
+        writer.write_block(trajectory, last=True)
+        writer.close()
         fsync_file(tmp)  # the data on disk before the rename, the rename on disk after it
         os.replace(tmp, target)
         fsync_directory(target.parent)
     except BaseException:
-        rec.disconnect()
+        writer.abort()
         Path(tmp).unlink(missing_ok=True)
         raise
-    return sc.rollers.exaggeration
+    return writer.exaggeration

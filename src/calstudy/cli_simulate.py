@@ -1,0 +1,156 @@
+"""``calstudy simulate``: one mode-shaped run, streamed to Rerun block by block while it integrates.
+
+::
+
+    calstudy simulate MODEL [--set KEY=VALUE]... --mode N --amplitude A --duration T [--rrd FILE] [--connect [URL]]
+
+``--rrd FILE`` writes the recording incrementally (each block is flushed to the file: a run that
+is killed leaves a readable recording up to its last block, without the footer a finished run
+writes — ``rerun rrd verify --check-footers false FILE`` accepts it); ``--connect URL`` streams to
+a viewer that is already running (``rerun --serve-web`` prints its URL; the default is Rerun's
+``rerun+http://127.0.0.1:9876/proxy``). Both can be given. The integration is
+:func:`calstudy.presentation.streaming.stream_modal_run`; the recording's writer is the
+pipeline's (:class:`calstudy.presentation.recording.RecordingWriter`).
+
+Run it as ``python -m calstudy.cli_simulate ...`` or, registered by :func:`add_simulate_parser`,
+as ``calstudy simulate ...``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from collections.abc import Sequence
+from pathlib import Path
+
+from calstudy.physics.models import MODELS, get_model
+from calstudy.physics.parameters import ParameterError, parse_assignment
+from calstudy.presentation.recording import RecordingWriter
+from calstudy.presentation.streaming import BLOCK_STEPS, stream_modal_run
+
+__all__ = ["DEFAULT_URL", "add_simulate_parser", "main", "simulate"]
+
+#: Rerun's default gRPC proxy address (``rerun --serve-web`` listens there).
+DEFAULT_URL = "rerun+http://127.0.0.1:9876/proxy"
+
+
+def _positive_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not (value > 0.0 and value < float("inf")):
+        raise argparse.ArgumentTypeError(f"{text!r} must be finite and > 0")
+    return value
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{text!r} must be >= 1")
+    return value
+
+
+def _configure(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("model", choices=list(MODELS), metavar="MODEL", help=f"one of: {', '.join(MODELS)}")
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override a parameter (SI units)")
+    parser.add_argument("--mode", type=int, required=True, metavar="N", help="mode to excite (as `calstudy eig` numbers them)")
+    parser.add_argument("--amplitude", type=_positive_float, required=True, metavar="A", help="max |q(0)| (m)")
+    parser.add_argument("--duration", type=_positive_float, required=True, metavar="T", help="simulated time (s)")
+    parser.add_argument("--rrd", type=Path, metavar="FILE", help="write the recording to FILE, block by block")
+    parser.add_argument(
+        "--connect",
+        nargs="?",
+        const=DEFAULT_URL,
+        metavar="URL",
+        help=f"stream to a running viewer (default URL {DEFAULT_URL})",
+    )
+    parser.add_argument("--block-steps", type=_positive_int, default=BLOCK_STEPS, help="integration steps per block")
+    parser.add_argument("--quiet", action="store_true", help="no progress lines")
+    parser.set_defaults(func=simulate)
+
+
+def add_simulate_parser(subparsers: argparse._SubParsersAction) -> None:
+    """Register ``simulate`` on ``calstudy``'s subcommands (``func=simulate``)."""
+    parser = subparsers.add_parser(
+        "simulate",
+        help="one mode-shaped nonlinear run, streamed to Rerun while it integrates",
+        description=__doc__.split("\n\n")[0],
+    )
+    _configure(parser)
+
+
+def simulate(args: argparse.Namespace) -> int:
+    """Run ``calstudy simulate``; returns the exit status (2: bad input, message on stderr)."""
+    import rerun as rr
+
+    if args.rrd is None and args.connect is None:
+        print("calstudy simulate: error: give --rrd FILE, --connect [URL] or both", file=sys.stderr)
+        return 2
+    model = get_model(args.model)
+    overrides: dict[str, float] = {}
+    for text in args.set:
+        key, value = parse_assignment(text)
+        if key in overrides:
+            raise ParameterError(key, value, f"{key} is given more than once: give it once")
+        overrides[key] = value
+    p = model.parameters(overrides)
+    sinks = []
+    if args.rrd is not None:
+        args.rrd.parent.mkdir(parents=True, exist_ok=True)
+        sinks.append(rr.FileSink(str(args.rrd)))
+    if args.connect is not None:
+        sinks.append(rr.GrpcSink(args.connect))
+    started = time.perf_counter()
+
+    def progress(done: int, total: int, wall: float) -> None:
+        if not args.quiet:
+            print(f"step {done}/{total}, {wall:.1f} s, {done / max(wall, 1e-9):.0f} steps/s", file=sys.stderr, flush=True)
+
+    writer = RecordingWriter(*sinks, duration=args.duration)
+    try:
+        result = stream_modal_run(
+            model,
+            p,
+            mode=args.mode,
+            amplitude=args.amplitude,
+            duration=args.duration,
+            writer=writer,
+            block_steps=args.block_steps,
+            progress=progress,
+        )
+    except ValueError as exc:
+        writer.abort()
+        print(f"calstudy simulate: error: {exc}", file=sys.stderr)
+        return 2
+    except BaseException:
+        writer.abort()
+        raise
+    writer.close()
+    wall = time.perf_counter() - started
+    target = " and ".join(x for x in (str(args.rrd) if args.rrd else "", args.connect or "") if x)
+    print(
+        f"{model.name} mode {args.mode}: {result.steps} steps of {result.time_step:.4g} s in {result.blocks} blocks "
+        f"to {target}; {wall:.2f} s ({result.blocks / wall:.1f} blocks/s), first block after {result.first_block_s:.2f} s"
+    )
+    return 0
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """``python -m calstudy.cli_simulate``: the ``simulate`` subcommand on its own."""
+    parser = argparse.ArgumentParser(prog="calstudy simulate", description=__doc__.split("\n\n")[0])
+    _configure(parser)
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except ParameterError as exc:
+        print(f"calstudy simulate: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

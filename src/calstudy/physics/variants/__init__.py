@@ -36,6 +36,7 @@ from calstudy.physics.models import MODELS, NipModel, get_model
 from calstudy.physics.parameters import ParameterError
 
 __all__ = [
+    "UNSUPPORTED_PAIRS",
     "VARIANTS",
     "Variant",
     "canonical",
@@ -197,6 +198,15 @@ _ENTRIES = (
 VARIANTS: dict[str, Variant] = {v.name: v for v in _ENTRIES}
 
 
+#: Pairs of variants that change different slots but are not combined, with the reason.
+UNSUPPORTED_PAIRS: dict[frozenset[str], str] = {
+    frozenset({"free-spin", "transit-lag"}): (
+        "delaying the free roller's friction torque closes a feedback loop with |∂Γ/∂θ̇| τ / J ≈ 90 at Table 1, "
+        "whose roots lie beyond what the delay route's continuation and collocation resolve (docs/variants-dynamic.md)"
+    ),
+}
+
+
 def get_variant(name: str) -> Variant:
     """The variant called ``name``; :class:`ParameterError` naming it otherwise."""
     try:
@@ -227,6 +237,11 @@ def combination_problem(model: str, names: Sequence[str]) -> str | None:
         if v.slot in slots:
             return f"{slots[v.slot]} and {v.name} change the same part of the model ({v.slot})"
         slots[v.slot] = v.name
+    given = {v.name for v in chosen}
+    for pair, reason in UNSUPPORTED_PAIRS.items():
+        if pair <= given:
+            a, b = sorted(pair, key=list(VARIANTS).index)
+            return f"{a} and {b} are not combined: {reason}"
     return None
 
 

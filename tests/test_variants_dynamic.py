@@ -270,3 +270,15 @@ def test_dynamic_variants_compose_with_a_printed_form(printed):
         alone = variant_eigenanalysis(variant_model("two-roller", [dynamic]), variant_model("two-roller", [dynamic]).parameters())
         assert eig.eigenvalues.shape == alone.eigenvalues.shape
         assert all(np.isfinite(c.margin) for c in premises(model, p).values())
+
+
+def test_newton_step_is_zero_on_an_exact_root_and_unchanged_elsewhere() -> None:
+    """A batch in which one Δ(λ) is exactly singular (λ on the root) still gives every other root's step."""
+    from calstudy.numerics.variant_routes import _newton_steps
+
+    d = np.array([[[2.0, 0.0], [0.0, 3.0]], [[1.0, 2.0], [2.0, 4.0]]], dtype=complex)  # second: det = 0
+    dd = np.array([np.eye(2), np.eye(2)], dtype=complex)
+    steps = _newton_steps(d, dd)
+    assert steps[1] == 0.0
+    assert np.isclose(steps[0], -1.0 / (1 / 2 + 1 / 3))  # -det/det' = -1/tr(Δ⁻¹Δ')
+    assert np.allclose(_newton_steps(d[:1], dd[:1]), steps[:1])

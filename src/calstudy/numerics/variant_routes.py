@@ -230,6 +230,22 @@ class DelayEigenanalysis(Eigenanalysis):
     bearing_damping: np.ndarray | None = None
 
 
+def _newton_steps(d: np.ndarray, dd: np.ndarray) -> np.ndarray:
+    """``-1/tr(Δ⁻¹ Δ')`` per root; ``0`` for a root where ``Δ`` is exactly singular (already on the root)."""
+    try:
+        return -1.0 / np.trace(np.linalg.solve(d, dd), axis1=-2, axis2=-1)
+    except np.linalg.LinAlgError:  # one Δ exactly singular in the batch: go root by root
+        flat_d = d.reshape(-1, *d.shape[-2:])
+        flat_dd = dd.reshape(-1, *dd.shape[-2:])
+        out = np.zeros(flat_d.shape[0], dtype=complex)
+        for i in range(flat_d.shape[0]):
+            try:
+                out[i] = -1.0 / np.trace(np.linalg.solve(flat_d[i], flat_dd[i]))
+            except np.linalg.LinAlgError:
+                out[i] = 0.0
+        return out.reshape(d.shape[:-2])
+
+
 def _newton(ds: DelaySystem, lam: np.ndarray, tau: np.ndarray, iterations: int = 40) -> np.ndarray:
     """Newton's method on ``det Δ(λ)``: ``λ ← λ - 1/tr(Δ⁻¹ Δ')`` for every root (``(..., k)``)."""
     row, col = _scaling(ds)
@@ -238,7 +254,7 @@ def _newton(ds: DelaySystem, lam: np.ndarray, tau: np.ndarray, iterations: int =
         d, dd = ds.characteristic(lam, tau)
         d = row[..., None, :, None] * d * col[..., None, None, :]
         dd = row[..., None, :, None] * dd * col[..., None, None, :]
-        step = -1.0 / np.trace(np.linalg.solve(d, dd), axis1=-2, axis2=-1)
+        step = _newton_steps(d, dd)
         lam = lam + step
         if np.all(np.abs(step) <= NEWTON_TOLERANCE * np.maximum(np.abs(lam), 1.0)):
             return lam

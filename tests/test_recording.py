@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import json
 import os
 import subprocess
@@ -104,7 +105,11 @@ def test_time_series_are_the_datasets_values_bit_for_bit_at_the_right_times(writ
         assert temporal[entity]["sim_time"] == t_ns[present].tolist()
         np.testing.assert_array_equal(_scalars(temporal, entity)[:, 0], frac[present, i])
     assert not any(np.isnan(_scalars(temporal, e)).any() for e in temporal if "Scalars:scalars" in temporal[e])
-    np.testing.assert_array_equal(_scalars(temporal, "regime/in_contact")[:, 0], ds["in_contact"].values)
+    # contact: logged where it changes (and at the end); the step function it draws (StepAfter) is the dataset's
+    contact_times = np.array(temporal["regime/in_contact"]["sim_time"])
+    drawn = _scalars(temporal, "regime/in_contact")[np.searchsorted(contact_times, t_ns, side="right") - 1, 0]
+    np.testing.assert_array_equal(drawn, ds["in_contact"].values)
+    assert contact_times[0] == t_ns[0] and contact_times[-1] == t_ns[-1] and len(contact_times) < len(t_ns)
     np.testing.assert_array_equal(_scalars(temporal, "nip_geometry/h_min")[:, 0], ds["h_min"].values)
     np.testing.assert_array_equal(_scalars(temporal, "nip_geometry/s_hat")[:, 0], ds["s_hat"].values)
     # Times to within half a nanosecond of the dataset's.
@@ -359,3 +364,97 @@ def test_rrd_compare_accepts_a_recording_with_lift_off_against_itself(written, t
     again = tmp_path / "again.rrd"
     write_recording(ds, again)
     assert _rrd_compare(path, again).returncode == 0
+
+
+def test_extrema_indices_keep_every_bins_minimum_and_maximum_per_column():
+    rng = np.random.default_rng(3)
+    bins = np.sort(rng.integers(0, 40, size=500))
+    values = rng.normal(size=(500, 3))
+    keep = recording.extrema_indices(bins, values)
+    assert np.all(np.diff(keep) > 0)
+    for b in np.unique(bins):
+        members = np.flatnonzero(bins == b)
+        kept = np.intersect1d(members, keep)
+        if len(members) <= 2:
+            assert np.array_equal(kept, members)
+            continue
+        for j in range(3):  # the kept samples reach the bin's extremes, independently of how they were found
+            assert values[kept, j].max() == values[members, j].max()
+            assert values[kept, j].min() == values[members, j].min()
+        assert len(kept) <= 6
+
+
+def test_long_run_is_decimated_to_samples_holding_each_display_bins_extremes(tmp_path):
+    ds = synthetic_trajectory(duration=2.0, rate=2000.0, growth=0.5)  # 4001 samples
+    path = tmp_path / "long.rrd"
+    write_recording(ds, path, series_bins=100)
+    temporal, _ = _read(path)
+    t = ds["time"].values
+    t_ns = np.round(t * 1e9).astype(np.int64)
+    width = (t[-1] - t[0]) / 100
+    for var in ("q", "qdot"):
+        times = np.array(temporal[var]["sim_time"])
+        index = np.searchsorted(t_ns, times)
+        assert np.array_equal(t_ns[index], times)  # every row is a sample of the dataset, at its time
+        values = ds[var].transpose("time", "dof").values
+        np.testing.assert_array_equal(_scalars(temporal, var), values[index])  # bit for bit
+        assert len(times) <= 2 * 4 * 100 < ds.sizes["time"]
+        bins, kept_bins = np.floor(t / width), np.floor(t[index] / width)
+        for b in np.unique(bins):
+            sel, kept = values[bins == b], values[index][kept_bins == b]
+            np.testing.assert_array_equal(kept.max(axis=0), sel.max(axis=0))
+            np.testing.assert_array_equal(kept.min(axis=0), sel.min(axis=0))
+    # the 2D views: at most SCENE_RATE frames per second of simulation time
+    assert len(temporal["rollers/circles"]["sim_time"]) <= recording.SCENE_RATE * t[-1] + 1
+
+
+def test_a_run_written_in_blocks_records_the_same_as_written_at_once(tmp_path):
+    # The display bins and the frame slots are fixed in simulation time, and a bin left open by one
+    # block waits for the next: cutting the run into blocks changes nothing recorded.
+    ds = synthetic_trajectory(duration=1.0, rate=2000.0, growth=0.5)
+    once = tmp_path / "once.rrd"
+    factor = write_recording(ds, once, series_bins=50)
+    blocks = tmp_path / "blocks.rrd"
+    cuts = [0, 1, 7, 333, 334, 1500, ds.sizes["time"]]
+    scale = _one(_read(once)[1], "__properties/calstudy", "thickness_scale")
+    with recording.RecordingWriter(
+        rr.FileSink(str(blocks)), duration=float(ds["time"][-1]), series_bins=50, exaggeration=factor, thickness_scale=scale
+    ) as writer:
+        for a, b in itertools.pairwise(cuts):
+            writer.write_block(ds.isel(time=slice(a, b)), last=b == cuts[-1])
+    assert writer.blocks == len(cuts) - 1
+    a_temporal, _ = _read(once)
+    b_temporal, _ = _read(blocks)
+    assert a_temporal.keys() == b_temporal.keys()
+    for entity, cols in a_temporal.items():
+        if entity == "regime/in_contact":  # also logged at each block's end: the same step function
+            continue
+        for name, values in cols.items():
+            assert b_temporal[entity][name] == values, (entity, name)
+
+
+def test_line_strip_chunks_stay_short(tmp_path):
+    # `rerun rrd verify` takes a time that grows with the square of a line-strip chunk's rows
+    # (docs/recordings.md): no 2D chunk holds more than CHUNK_ROWS frames.
+    ds = synthetic_trajectory(duration=2.0, rate=2000.0)
+    path = tmp_path / "chunks.rrd"
+    write_recording(ds, path, scene_rate=None)
+    rows = {}
+    for chunk in RrdReader(path).store().stream():
+        entity = str(chunk.entity_path)
+        if entity.startswith(("/rollers", "/nip/")):
+            rows.setdefault(entity, []).append(chunk.to_record_batch().num_rows)
+    assert max(rows["/nip/lines"]) == recording.CHUNK_ROWS
+    assert sum(rows["/nip/lines"]) == ds.sizes["time"] + 1  # + the static style row
+    assert all(max(r) <= recording.CHUNK_ROWS for r in rows.values())
+
+
+def test_writer_options_are_checked_by_name(tmp_path):
+    for key, value in (("series_bins", 0), ("scene_every", 1.5), ("duration", -1.0), ("scene_rate", float("nan"))):
+        with pytest.raises(ValueError, match=key):
+            recording.RecordingWriter(rr.FileSink(str(tmp_path / "x.rrd")), **{"duration": 1.0, key: value})
+    ds = synthetic_trajectory(duration=0.02)
+    with recording.RecordingWriter(rr.FileSink(str(tmp_path / "y.rrd")), duration=0.02) as writer:
+        writer.write_block(ds.isel(time=slice(0, 10)))
+        with pytest.raises(TrajectoryFormatError, match="previous block"):
+            writer.write_block(ds.isel(time=slice(5, 20)))

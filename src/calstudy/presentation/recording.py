@@ -456,6 +456,7 @@ class RecordingWriter:
         self._last_slot = -1  # frame slot of the last 2D frame
         self._orbit: list[np.ndarray] = []
         self._styled: set[str] = set()
+        self._contact_before = math.nan  # contact at the last sample logged
         self._closed = False
         self.blocks = 0
         self.last_time = math.nan
@@ -550,7 +551,12 @@ class RecordingWriter:
                 _series_style(rec, entity, [f"s_stick/s_hat {r}"], [_ROLLER_COLOURS[r]])
                 self._styled.add(entity)
             send(entity, s.s_stick_fraction[:, i : i + 1], present)
-        send("regime/in_contact", s.in_contact.astype(np.float64)[:, None])
+        # contact is a step signal (drawn StepAfter): logged where it changes and at each block's end, which is exact
+        contact = s.in_contact.astype(np.float64)
+        changed = contact != np.r_[self._contact_before, contact[:-1]]
+        changed[-1] = True
+        self._contact_before = float(contact[-1])
+        _send_scalars(rec, "regime/in_contact", s.t[changed], contact[changed][:, None])
         send("nip_geometry/h_min", s.h_min[:, None])
         send("nip_geometry/s_hat", s.s_hat[:, None])
 

@@ -219,6 +219,7 @@ def conclusion(ds: xr.Dataset) -> str:
         sigma=g(r["candidate_growth_rate"], ".4g"),
         validity=_validity(r),
         missed=missed(r, criteria),
+        figure=render("hypotheses.figure_faithful" if name == FAITHFUL else "hypotheses.figure_note"),
     )
 
 

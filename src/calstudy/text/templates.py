@@ -745,9 +745,10 @@ TEMPLATES: dict[str, str] = {
     "hypotheses.none": (
         "**Conclusion.** No combination passes S1, S2 and S3. The closest under the ranking fixed in config "
         "({ranking}) is `{combination}` ({printed}): its candidate mode at {frequency} Hz has σ = {sigma} 1/s "
-        "at Table 1, and Table 1 lies {validity}. It misses {missed}. The figure below draws Figures 6-8 for it "
-        "beside the faithful model."
+        "at Table 1, and Table 1 lies {validity}. It misses {missed}.{figure}"
     ),
+    "hypotheses.figure_note": " The figure below draws Figures 6-8 for it beside the faithful model.",
+    "hypotheses.figure_faithful": " The figure below draws Figures 6-8 of the faithful model from the same data.",
     "hypotheses.none_made": "**Conclusion.** No combination could be made: nothing was evaluated.",
     "hypotheses.printed": "{description}, {equation} ({erratum})",
     "hypotheses.printed_open": "{description}, {equation} (a modelling choice the paper leaves open)",

@@ -1,0 +1,179 @@
+"""Size and ``rerun rrd verify`` time of Rerun recordings, and the speed of a streamed run (issue 12, items 6 and 7).
+
+Usage (from the repository root)::
+
+    .venv/bin/python scripts/bench_recordings.py                       # representative runs, chunk demo, streaming
+    .venv/bin/python scripts/bench_recordings.py --results results     # also: every trajectory of a finished study
+
+What it prints:
+
+1. **chunks** — why ``rerun rrd verify`` was slow: one ``LineStrips2D`` entity of N frames (20 points each) sent
+   as one chunk and as chunks of ``CHUNK_ROWS`` frames; verify time against N (it grows with N² in one chunk).
+2. **runs** — representative trajectories simulated here with :mod:`calstudy.studies.simulation` (two-roller
+   and single-roller, short and long: the longest has the sample count of the default study's largest run),
+   each written with :func:`calstudy.presentation.recording.write_recording`: samples, file size, write time,
+   verify time.
+3. **study** (``--results DIR``) — every ``DIR/trajectories/**/*.nc`` rewritten as the pipeline writes it
+   (``scene_every=4`` for the ``beyond_*`` runs) into a scratch folder: count, total size, total of the
+   reference runs only, the largest file and the slowest verify.
+4. **streaming** — ``python -m calstudy.cli_simulate`` in a subprocess: time from the process start until the
+   file holds its first data, and the blocks/s it reports.
+
+Timings depend on the machine and its load; the numbers are for reading, nothing asserts them.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import subprocess
+import sys
+import tempfile
+import time
+import warnings
+from pathlib import Path
+
+import numpy as np
+import rerun as rr
+import xarray as xr
+
+from calstudy.numerics.eigen import eigenanalysis
+from calstudy.numerics.linearization import linearize
+from calstudy.physics.models import get_model
+from calstudy.presentation import recording
+from calstudy.presentation.recording import write_recording
+from calstudy.studies.simulation import modal_run, simulate
+
+RERUN = Path(sys.executable).with_name("rerun")
+ENV = {**os.environ, "CI": "1"}
+
+
+def verify_seconds(path: Path) -> float:
+    """Wall time of ``rerun rrd verify path`` (s); raises if it fails."""
+    started = time.perf_counter()
+    subprocess.run([str(RERUN), "rrd", "verify", str(path)], check=True, capture_output=True, env=ENV)
+    return time.perf_counter() - started
+
+
+def chunk_demo(folder: Path) -> None:
+    print("== chunks: one LineStrips2D entity, 20 points per frame ==")
+    print(f"{'frames':>7} {'frames/chunk':>12} {'chunks':>6} {'size kB':>8} {'verify s':>8}")
+    rng = np.random.default_rng(0)
+    for n in (1000, 2000, 4000):
+        strips = rng.random((n, 20, 2))
+        for per in (n, recording.CHUNK_ROWS):
+            path = folder / f"strips_{n}_{per}.rrd"
+            rec = rr.RecordingStream("bench", recording_id="strips", send_properties=False)
+            rec.save(path)
+            for a in range(0, n, per):
+                t = rr.TimeColumn("sim_time", duration=(np.arange(a, min(a + per, n)) * 1000).astype("timedelta64[ns]"))
+                rec.send_columns("strips", indexes=[t], columns=rr.LineStrips2D.columns(strips=strips[a : a + per]))
+            rec.flush()
+            rec.disconnect()
+            chunks = -(-n // per)
+            print(f"{n:>7} {per:>12} {chunks:>6} {path.stat().st_size / 1e3:>8.0f} {verify_seconds(path):>8.2f}")
+
+
+def representative_runs() -> list[tuple[str, xr.Dataset]]:
+    """Two-roller and single-roller runs, short and long (the long two-roller run has 21603 samples)."""
+    out = []
+    for name, mode, overrides, steps in (
+        ("two-roller", 2, {}, 549),
+        ("two-roller", 2, {}, 21602),
+        ("single-slip", 0, {"dx": 400.0, "dy": 400.0}, 310),
+        ("single-slip", 0, {"dx": 400.0, "dy": 400.0}, 5000),
+    ):
+        model = get_model(name)
+        p = model.parameters(overrides)
+        run = modal_run(model, p, eigenanalysis(linearize(model, p)), mode=mode, amplitude=1e-6, case="bench")
+        (ds,) = simulate(model, [run], n_steps=steps)
+        out.append((f"{name} mode {mode}, {steps} steps", ds))
+    return out
+
+
+def bench_runs(folder: Path) -> None:
+    print("== runs: write_recording of simulated trajectories ==")
+    print(f"{'run':<36} {'samples':>7} {'duration s':>10} {'size kB':>8} {'write s':>7} {'verify s':>8}")
+    for i, (label, ds) in enumerate(representative_runs()):
+        path = folder / f"run{i}.rrd"
+        started = time.perf_counter()
+        write_recording(ds, path)
+        wrote = time.perf_counter() - started
+        size = path.stat().st_size / 1e3
+        duration = float(ds["time"][-1])
+        print(f"{label:<36} {ds.sizes['time']:>7} {duration:>10.3f} {size:>8.0f} {wrote:>7.2f} {verify_seconds(path):>8.2f}")
+
+
+def bench_study(results: Path, folder: Path) -> None:
+    print(f"== study: every trajectory under {results / 'trajectories'} rewritten ==")
+    total = reference = 0
+    largest = (0, "")
+    slowest = (0.0, "")
+    ncs = sorted((results / "trajectories").rglob("*.nc"))
+    started = time.perf_counter()
+    for nc in ncs:
+        ds = xr.load_dataset(nc)
+        path = folder / "study" / nc.parent.name / nc.with_suffix(".rrd").name
+        write_recording(ds, path, scene_every=4 if nc.parent.name.startswith("beyond") else 1)
+        size = path.stat().st_size
+        total += size
+        reference += size if ds.attrs.get("variant", "reference") == "reference" else 0
+        largest = max(largest, (size, nc.name))
+        slowest = max(slowest, (verify_seconds(path), nc.name))
+    old = sum(p.stat().st_size for p in (results / "trajectories").rglob("*.rrd"))
+    print(f"recordings: {len(ncs)} (written and verified in {time.perf_counter() - started:.0f} s)")
+    print(f"total: {total / 1e6:.1f} MB (the .rrd files now in {results}: {old / 1e6:.1f} MB)")
+    print(f"reference runs only: {reference / 1e6:.1f} MB")
+    print(f"largest: {largest[0] / 1e6:.2f} MB ({largest[1]})")
+    print(f"slowest rrd verify: {slowest[0]:.2f} s ({slowest[1]})")
+
+
+def bench_streaming(folder: Path) -> None:
+    print("== streaming: calstudy simulate two-roller --mode 2 --amplitude 1e-6 --duration 2 --rrd FILE ==")
+    path = folder / "streamed.rrd"
+    cmd = [sys.executable, "-m", "calstudy.cli_simulate", "two-roller", "--mode", "2", "--amplitude", "1e-6"]
+    cmd += ["--duration", "2", "--rrd", str(path), "--quiet"]
+    started = time.perf_counter()
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=ENV)
+    first = float("nan")
+    from rerun.chunk import RrdReader
+
+    warnings.filterwarnings("ignore", message="RRD file has no footer")  # the file is still being written
+    while proc.poll() is None and np.isnan(first):
+        if path.exists() and path.stat().st_size > 0:
+            try:
+                if any(str(c.entity_path) == "/q" for c in RrdReader(path).stream()):
+                    first = time.perf_counter() - started
+            except Exception:  # a file being written may end mid-message
+                pass
+        time.sleep(0.02)
+    out, err = proc.communicate(timeout=600)
+    if proc.returncode != 0:
+        raise RuntimeError(err)
+    print(out.strip())
+    print(f"first data in the file {first:.2f} s after the process started (Python start-up and imports included)")
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the benchmarks; see the module docstring."""
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--results", type=Path, help="a finished study's results folder (rewrite its trajectories)")
+    parser.add_argument("--skip", nargs="*", default=[], choices=["chunks", "runs", "streaming"], help="parts to skip")
+    args = parser.parse_args(argv)
+    print(f"rerun-sdk {rr.__version__}; CHUNK_ROWS {recording.CHUNK_ROWS}, SERIES_BINS {recording.SERIES_BINS}, "
+          f"SCENE_RATE {recording.SCENE_RATE:g}/s; load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = Path(tmp)
+        if "chunks" not in args.skip:
+            chunk_demo(folder)
+        if "runs" not in args.skip:
+            bench_runs(folder)
+        if args.results is not None:
+            bench_study(args.results, folder)
+        if "streaming" not in args.skip:
+            bench_streaming(folder)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -710,7 +710,6 @@ TEMPLATES: dict[str, str] = {
     "hypotheses.trend_monotone": "step by step (no step the wrong way beyond round-off, and a net change beyond round-off)",
     "hypotheses.trend_ends": "by the net change from the first to the last point of the sweep",
     "hypotheses.point_table1": "Table 1",
-    "hypotheses.point_overrides": "Table 1 with {overrides}",
     "hypotheses.axis": "{keys} × {start} … {stop}, {num} points",
     "hypotheses.axis_absolute": "{keys} = {start} … {stop}, {num} points",
     "hypotheses.header": (

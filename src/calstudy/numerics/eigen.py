@@ -42,11 +42,13 @@ Examples
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from typing import Any
 
 import numpy as np
 import scipy.linalg
 
 from calstudy.numerics.linearization import LinearSystem
+from calstudy.physics import kernels
 from calstudy.physics.parameters import ParameterError
 
 __all__ = [
@@ -229,6 +231,8 @@ def ordered_eigenvalues(lam: np.ndarray) -> np.ndarray:
     larger one). Representatives come first, by ``|Im λ|`` then ``Re λ``.
     """
     real = lam.imag == 0.0  # LAPACK returns exact zeros for the real eigenvalues of a real pencil
+    if not np.any(real):  # only conjugate pairs: the upper halves represent
+        return np.lexsort((lam.real, np.abs(lam.imag), (lam.imag < 0).astype(float)), axis=-1)
     # rank of each real eigenvalue among the row's real eigenvalues, largest first
     re_key = np.where(real, -lam.real, np.inf)
     rank = np.argsort(np.argsort(re_key, axis=-1), axis=-1)
@@ -294,6 +298,12 @@ def _sq(z: np.ndarray) -> np.ndarray:
     return np.square(z.real) + np.square(z.imag)
 
 
+def _pairs(z: np.ndarray) -> np.ndarray:
+    """A complex array as real ``(..., 2)`` pairs (a view where possible): ``einsum`` sums ``|z|²`` in one pass."""
+    z = np.ascontiguousarray(z)
+    return z.view(float).reshape(*z.shape, 2)
+
+
 def _standard_route(system: LinearSystem) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """As :func:`_pencil_route` by the standard problem of ``C' = R⁻¹ B⁻¹ A R``, and the largest ``κ'`` per point.
 
@@ -332,34 +342,163 @@ def _standard_route(system: LinearSystem) -> tuple[np.ndarray, np.ndarray, np.nd
             except np.linalg.LinAlgError:
                 pass
     order = ordered_eigenvalues(lam)
+    w = omega[..., 0, 0]
+    if diagonal and shape and kernels.enabled():
+        return _finish_compiled(lam, vec, inv, order, w, m_diag)
+    return _finish_numpy(lam, vec, inv, order, w, mass, m_diag if diagonal else None)
+
+
+def _finish_numpy(
+    lam: np.ndarray,
+    vec: np.ndarray,
+    inv: np.ndarray,
+    order: np.ndarray,
+    w: np.ndarray,
+    mass: np.ndarray,
+    m_diag: np.ndarray | None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The standard route's vectors in the order ``order``, normalised, with ``κ`` and ``κ'`` (numpy).
+
+    ``m_diag``: the diagonal of a diagonal ``M`` (``None`` for a full one).
+    """
+    n = vec.shape[-1] // 2
+    shape = lam.shape[:-1]
     lam = np.take_along_axis(lam, order, axis=-1)
     vec = np.take_along_axis(vec, order[..., None, :], axis=-1)
     inv = np.take_along_axis(inv, order[..., :, None], axis=-2)
-    inv_sq = _sq(inv)  # |u'_ji|²
-    kappa = np.sqrt(np.max(np.sum(inv_sq, axis=-1), axis=-1))
+    inv_f = _pairs(inv)  # (..., j, i, 2): real and imaginary parts of u'_ji
+    kappa = np.sqrt(np.max(np.einsum("...jik,...jik->...j", inv_f, inv_f), axis=-1))
     kappa = np.where(np.isnan(kappa), np.inf, kappa)
     # x = R x': ‖x‖² = ‖x'_q‖² + ω² ‖x'_v‖²; pivot: the largest displacement component
-    w = omega[..., 0]
-    vsq = _sq(vec)
-    norm = np.sqrt(np.sum(vsq[..., :n, :], axis=-2) + np.square(w) * np.sum(vsq[..., n:, :], axis=-2))
-    idx = np.argmax(vsq[..., :n, :], axis=-2)[..., None, :]
+    w = np.asarray(w)[..., None]
+    vec_f = _pairs(vec)
+    q_sq = np.einsum("...ijk,...ijk->...ij", vec_f[..., :n, :, :], vec_f[..., :n, :, :])  # |x'_q|²
+    v_sq = np.einsum("...ijk,...ijk->...j", vec_f[..., n:, :, :], vec_f[..., n:, :, :])
+    norm = np.sqrt(np.sum(q_sq, axis=-2) + np.square(w) * v_sq)
+    idx = np.argmax(q_sq, axis=-2)[..., None, :]
     pivot = np.take_along_axis(vec, idx, axis=-2)[..., 0, :]
     alpha = np.conj(pivot) / (np.abs(pivot) * norm)  # x = α R x' is the normalised right vector
     ones = np.ones((*shape, n))
     col = np.concatenate([ones, w * ones], axis=-1)
-    right = vec * (col[..., :, None] * alpha[..., None, :])
+    right = np.multiply(vec, col[..., :, None] * alpha[..., None, :], out=vec)  # vec: a fresh array of take_along_axis
     # y = B⁻ᵀ R⁻¹ conj(u') / conj(α): with M diagonal the rows of B⁻ᵀ R⁻¹ are 1 (q) and 1/(ω m) (v)
-    if diagonal:
+    if m_diag is not None:
         rowscale = np.concatenate([ones, 1.0 / (w * m_diag)], axis=-1)
-        left = np.conj(np.swapaxes(inv, -1, -2) * (rowscale[..., :, None] / alpha[..., None, :]))
+        left = np.multiply(np.swapaxes(inv, -1, -2), rowscale[..., :, None] / alpha[..., None, :])
+        left = np.conjugate(left, out=left)
         # ‖y‖ ‖x‖/|yᴴ B x| with ‖x‖ = 1 = yᴴ B x: ‖y_j‖² = Σ_i rowscale_i² |u'_ji|² / |α_j|²
-        cond = np.sqrt(np.einsum("...ji,...i->...j", inv_sq, np.square(rowscale))) / np.abs(alpha)
+        cond = np.sqrt(np.einsum("...jik,...jik,...i->...j", inv_f, inv_f, np.square(rowscale))) / np.abs(alpha)
     else:
         u = np.conj(np.swapaxes(inv, -1, -2)) / np.conj(alpha)[..., None, :]
         mt = np.swapaxes(mass, -1, -2).astype(complex)
-        left = np.concatenate([u[..., :n, :], np.linalg.solve(mt, u[..., n:, :] / omega)], axis=-2)
+        left = np.concatenate([u[..., :n, :], np.linalg.solve(mt, u[..., n:, :] / w[..., None])], axis=-2)
         cond = np.sqrt(np.sum(_sq(left), axis=-2))
     return lam, right, left, cond, kappa
+
+
+def _finish_kernel(
+    lam: np.ndarray,
+    vec: np.ndarray,
+    inv: np.ndarray,
+    order: np.ndarray,
+    w: np.ndarray,
+    m_diag: np.ndarray,
+    lam_o: np.ndarray,
+    right: np.ndarray,
+    left: np.ndarray,
+    cond: np.ndarray,
+    kappa: np.ndarray,
+) -> None:
+    """:func:`_finish_numpy` for a diagonal ``M`` as loops over the points (compiled by numba, one pass)."""
+    points, size = lam.shape
+    n = size // 2
+    for p in range(points):
+        wp = w[p]
+        kap = 0.0
+        for j in range(size):
+            k = order[p, j]
+            lam_o[p, j] = lam[p, k]
+            nq = 0.0
+            best = -1.0
+            bi = 0
+            for i in range(n):
+                a2 = vec[p, i, k].real ** 2 + vec[p, i, k].imag ** 2
+                nq += a2
+                if a2 > best:
+                    best = a2
+                    bi = i
+            nv = 0.0
+            for i in range(n, size):
+                nv += vec[p, i, k].real ** 2 + vec[p, i, k].imag ** 2
+            pv = vec[p, bi, k]
+            alpha = np.conj(pv) / (abs(pv) * np.sqrt(nq + wp * wp * nv))
+            walpha = wp * alpha
+            for i in range(n):
+                right[p, i, j] = vec[p, i, k] * alpha
+            for i in range(n, size):
+                right[p, i, j] = vec[p, i, k] * walpha
+            su = 0.0
+            sy = 0.0
+            for i in range(size):
+                u = inv[p, k, i]
+                au = u.real**2 + u.imag**2
+                rs = 1.0 if i < n else 1.0 / (wp * m_diag[p, i - n])
+                left[p, i, j] = np.conj(u * (rs / alpha))
+                su += au
+                sy += au * rs * rs
+            if not su <= kap:  # also NaN
+                kap = su
+            cond[p, j] = np.sqrt(sy) / abs(alpha)
+        kappa[p] = np.sqrt(kap) if kap == kap else np.inf
+
+
+_compiled_finish: list[Any] = []
+
+
+def _finish_compiled(
+    lam: np.ndarray, vec: np.ndarray, inv: np.ndarray, order: np.ndarray, w: np.ndarray, m_diag: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`_finish_numpy` (diagonal ``M``) by :func:`_finish_kernel`, compiled by numba on first use.
+
+    The numpy version spends about as long as :func:`numpy.linalg.inv` in a dozen passes over the
+    vectors; the kernel makes one (tests/test_eigen.py compares both to 1e-12). Switched off with the
+    faithful models' compiled forces (:func:`calstudy.physics.kernels.use_kernels`).
+    """
+    if not _compiled_finish:
+        import numba
+
+        _compiled_finish.append(numba.njit(cache=True, nogil=True, error_model="numpy")(_finish_kernel))
+    shape = lam.shape[:-1]
+    size = lam.shape[-1]
+    flat = (-1, size)
+    lam_f = np.ascontiguousarray(lam.reshape(flat))
+    vec_f = np.ascontiguousarray(vec.reshape(-1, size, size))
+    inv_f = np.ascontiguousarray(inv.reshape(-1, size, size))
+    lam_o = np.empty_like(lam_f)
+    right = np.empty_like(vec_f)
+    left = np.empty_like(vec_f)
+    cond = np.empty(lam_f.shape)
+    kappa = np.empty(lam_f.shape[0])
+    _compiled_finish[0](
+        lam_f,
+        vec_f,
+        inv_f,
+        np.ascontiguousarray(order.reshape(flat)),
+        np.ascontiguousarray(np.broadcast_to(w, shape).reshape(-1)),
+        np.ascontiguousarray(m_diag.reshape(-1, size // 2)),
+        lam_o,
+        right,
+        left,
+        cond,
+        kappa,
+    )
+    return (
+        lam_o.reshape(lam.shape),
+        right.reshape(vec.shape),
+        left.reshape(vec.shape),
+        cond.reshape(lam.shape),
+        kappa.reshape(shape),
+    )
 
 
 def eigenanalysis(system: LinearSystem, *, method: str = "auto") -> Eigenanalysis:

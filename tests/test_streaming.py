@@ -195,3 +195,11 @@ def test_add_simulate_parser_registers_the_subcommand():
     cli_simulate.add_simulate_parser(sub)
     args = parser.parse_args(["simulate", "two-roller", "--mode", "2", "--amplitude", "1e-6", "--duration", "1", "--connect"])
     assert args.func is cli_simulate.simulate and args.connect == cli_simulate.DEFAULT_URL and args.rrd is None
+
+
+def test_connect_without_a_viewer_is_a_clear_error(capsys):
+    url = f"rerun+http://127.0.0.1:{_free_port()}/proxy"  # nothing listens there
+    args = ["single-slip", "--set", "dx=400", "--mode", "0", "--amplitude", "1e-7", "--duration", "0.01", "--quiet"]
+    assert cli_simulate.main([*args, "--connect", url]) == 1
+    err = capsys.readouterr().err
+    assert url in err and "rerun --serve-web" in err

@@ -127,6 +127,11 @@ def simulate(args: argparse.Namespace) -> int:
         writer.abort()
         print(f"calstudy simulate: error: {exc}", file=sys.stderr)
         return 2
+    except RuntimeError as exc:  # Rerun's flush: e.g. no viewer listening at --connect's URL
+        writer.abort()
+        hint = " (is a viewer running? `rerun --serve-web` starts one)" if args.connect else ""
+        print(f"calstudy simulate: error: {exc}{hint}", file=sys.stderr)
+        return 1
     except BaseException:
         writer.abort()
         raise

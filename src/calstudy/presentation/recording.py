@@ -49,18 +49,33 @@ What is stored, and how exactly
 Entities: ``q``, ``qdot`` (one series per degree of freedom),
 ``nip_force/<dof>``, ``regime/s_stick_fraction/<roller>`` (at the times the
 quantity exists only: absent while a roller is lifted off, and for the sticking
-models), ``regime/in_contact``, ``nip_geometry/h_min``, ``nip_geometry/s_hat``;
-2D: ``rollers/**``, ``nip/**``; text: ``info``; recording property
+models), ``regime/in_contact`` (where it changes, and at the end: a step line),
+``nip_geometry/h_min``, ``nip_geometry/s_hat``; 2D: ``rollers/steady`` (circles
+and paper), ``rollers/circles`` (moving circles and the line of centres),
+``rollers/orbit``, ``nip/lines`` (per frame: paper outline, roller surfaces, nip
+entry, narrowest point), ``nip/sticking``; text: ``info``; recording property
 ``calstudy`` (model, case, mode, amplitude, exaggeration, thickness scale,
 rerun-sdk and calstudy versions, parameters JSON). Time series are float64
-in the dataset's SI units, bit-identical to the dataset's values (a recording
-holds no NaN: ``rerun rrd compare`` of a file with itself passes); times are
-int64 nanoseconds, ``round(t · 1e9)`` (exact to 0.5 ns);
+in the dataset's SI units, bit-identical to the dataset's values at the
+dataset's times (a recording holds no NaN: ``rerun rrd compare`` of a file with
+itself passes); times are int64 nanoseconds, ``round(t · 1e9)`` (exact to 0.5 ns);
 2D geometry is float32 (Rerun's positions). The recording id is a UUID
 derived from model, case and mode (and a non-reference ``variant``).
 
-Size and writing time of a recording (and the smaller files with ``scene_every``,
-which thins the 2D views but not the time series) are measured in ``docs/numerics.md``.
+What a viewer needs, not every sample (the NetCDF trajectory keeps every sample):
+the time series keep, per display bin (:data:`SERIES_BINS` bins over the run),
+the samples holding each series' minimum and maximum (:func:`extrema_indices`;
+a bin of at most two samples keeps both, so short runs keep every sample); the
+2D views are drawn at most :data:`SCENE_RATE` times per second of simulation time,
+in chunks of at most :data:`CHUNK_ROWS` frames. ``docs/recordings.md`` says why
+(``rerun rrd verify`` took minutes on a long run: its time grows with the square
+of a line-strip chunk's rows) and gives the command that measures sizes and
+verify times (``scripts/bench_recordings.py``).
+
+One writer, :class:`RecordingWriter`, takes a run block by block (``calstudy
+simulate`` streams with it, :mod:`calstudy.presentation.streaming`);
+:func:`write_recording` is that writer with the whole trajectory as one block,
+and the result does not depend on how a run is cut into blocks.
 
 A failed write leaves no file (and keeps an older one): the recording goes
 to a temporary file in the target directory and is renamed into place after

@@ -145,6 +145,45 @@ def _slip_face_terms(
     return normal, tangential, integral, jump
 
 
+def _slip_two_faces_terms(
+    p: Parameters, compression: np.ndarray, s_hat: np.ndarray, st1: np.ndarray, st2: np.ndarray, nodes: int
+) -> tuple[np.ndarray, tuple[np.ndarray, ...], tuple[np.ndarray, ...]]:
+    """``P`` and, per roller, ``T``, ``∫ g ds`` and the jump at its sticking point, on one set of nodes.
+
+    The pieces of :func:`calstudy.physics.nip.slip_two_faces` (split at both sticking points), so the
+    line load is evaluated once: each roller's slip law takes the upper sign before its own sticking
+    point and the lower one after it.
+    """
+    a = np.minimum(st1, st2)
+    b = np.maximum(st1, st2)
+    s_hat = np.broadcast_to(np.asarray(s_hat, dtype=float), a.shape)
+    first = np.where(st1 >= st2, 1.0, -1.0)  # middle piece: the roller with the farther sticking point drives
+    ones = np.ones_like(a)
+    pieces = [(np.zeros_like(a), a, ones, ones), (a, b, first, -first), (b, s_hat, -ones, -ones)]
+    # a piece that is empty at every point adds only zeros (zero weights): leave it out
+    pieces = [piece for piece in pieces if np.any(piece[1] > piece[0])] or pieces[1:2]
+    lo, hi, sign1, sign2 = (np.stack(parts, axis=-1) for parts in zip(*pieces, strict=True))
+    s, w = gauss_legendre(lo, hi, nodes)  # (..., pieces, nodes)
+    shape = (*a.shape, len(pieces) * nodes)
+    s, w = s.reshape(shape), w.reshape(shape)
+    load = bedding_line_load(p.kby, compression, p.r1, p.r2, s)
+    wl = w * load
+    normal = np.sum(wl, axis=-1)
+    mu = np.asarray(p.mu, dtype=float)
+    faces = []
+    for r, r_other, st, sign in ((p.r1, p.r2, st1, sign1), (p.r2, p.r1, st2, sign2)):
+        r_ = np.asarray(r, dtype=float)
+        sin_b = s / r_[..., None]
+        sign = np.repeat(sign, nodes, axis=-1)
+        ratio = slip_tangent_ratio(sin_b, np.sqrt(1.0 - np.square(sin_b)), mu[..., None], sign)
+        sin_st = st / r_
+        cos_st = np.sqrt(1.0 - np.square(sin_st))
+        load_st = bedding_line_load(p.kby, compression, r, r_other, st[..., None])[..., 0]
+        jump = load_st * (slip_tangent_ratio(sin_st, cos_st, mu, 1.0) - slip_tangent_ratio(sin_st, cos_st, mu, -1.0))
+        faces.append((np.sum(wl * ratio, axis=-1), np.sum(w * ratio, axis=-1), jump))
+    return normal, faces[0], faces[1]
+
+
 def _stick_slope(kbx: np.ndarray, r: np.ndarray, s_hat: np.ndarray, v: np.ndarray, spin: np.ndarray) -> np.ndarray:
     """``∂T/∂s_hat = k_bx s_hat (v/(Ω r cos β_hat) - 1)`` of Eq. (27)'s shear (``u(s_hat) = 0``)."""
     cos_hat = np.sqrt(1.0 - np.square(s_hat / r))
@@ -269,13 +308,12 @@ def _two_roller(model: NipModel, p: Parameters, q: np.ndarray, qdot: np.ndarray,
     dc2_dv = np.stack([zero, zero, -ca, sa], axis=-1) / np.asarray(rs2)[..., None]
     kby = np.asarray(p.kby, float)[..., None]
     d_normal = kby * nip.s_hat[..., None] * geo.d_delta
+    r1 = np.broadcast_to(np.asarray(p.r1, dtype=float), c1.shape)
+    r2 = np.broadcast_to(np.asarray(p.r2, dtype=float), c2.shape)
+    st1, dst1 = _sticking_point_derivative(c1, r1, nip.s_hat)
+    st2, dst2 = _sticking_point_derivative(c2, r2, nip.s_hat)
+    normal, (t1, int1, jump1), (t2, int2, jump2) = _slip_two_faces_terms(p, nip.compression, nip.s_hat, st1, st2, nodes)
     out = []
-    terms = []
-    for r, r_other, c in ((p.r1, p.r2, c1), (p.r2, p.r1, c2)):
-        r = np.broadcast_to(np.asarray(r, dtype=float), c.shape)
-        st, dst = _sticking_point_derivative(c, r, nip.s_hat)
-        terms.append((st, dst, _slip_face_terms(p.kby, p.mu, r, r_other, nip.compression, nip.s_hat, st, nodes)))
-    (_, dst1, (normal, t1, int1, jump1)), (_, dst2, (_, t2, int2, jump2)) = terms
     for dc_a, dc_b, with_delta in ((dc1_dq, dc2_dq, True), (dc1_dv, dc2_dv, False)):
         dt1 = (jump1 * dst1)[..., None] * dc_a
         dt2 = (jump2 * dst2)[..., None] * dc_b

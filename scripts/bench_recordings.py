@@ -55,23 +55,38 @@ def verify_seconds(path: Path) -> float:
     return time.perf_counter() - started
 
 
+def _data(kind: str, rng: np.random.Generator, n: int) -> np.ndarray:
+    return rng.random({"LineStrips2D": (n, 20, 2), "Ellipses2D": (n, 2, 2), "Scalars": (n, 4)}[kind])
+
+
+def _columns(kind: str, data: np.ndarray) -> list:
+    n = len(data)
+    if kind == "LineStrips2D":
+        return rr.LineStrips2D.columns(strips=data)
+    if kind == "Ellipses2D":
+        return rr.Ellipses2D.columns(centers=data.reshape(-1, 2)).partition([2] * n)
+    return rr.Scalars.columns(scalars=data.reshape(-1)).partition([4] * n)
+
+
 def chunk_demo(folder: Path) -> None:
-    print("== chunks: one LineStrips2D entity, 20 points per frame ==")
-    print(f"{'frames':>7} {'frames/chunk':>12} {'chunks':>6} {'size kB':>8} {'verify s':>8}")
+    print("== chunks: one entity of N rows (LineStrips2D: 20 points per row; Ellipses2D: 2; Scalars: 4 values) ==")
+    print(f"{'archetype':<13} {'rows':>5} {'rows/chunk':>10} {'chunks':>6} {'size kB':>8} {'verify s':>8}")
     rng = np.random.default_rng(0)
-    for n in (1000, 2000, 4000):
-        strips = rng.random((n, 20, 2))
-        for per in (n, recording.CHUNK_ROWS):
-            path = folder / f"strips_{n}_{per}.rrd"
-            rec = rr.RecordingStream("bench", recording_id="strips", send_properties=False)
-            rec.save(path)
-            for a in range(0, n, per):
-                t = rr.TimeColumn("sim_time", duration=(np.arange(a, min(a + per, n)) * 1000).astype("timedelta64[ns]"))
-                rec.send_columns("strips", indexes=[t], columns=rr.LineStrips2D.columns(strips=strips[a : a + per]))
-            rec.flush()
-            rec.disconnect()
-            chunks = -(-n // per)
-            print(f"{n:>7} {per:>12} {chunks:>6} {path.stat().st_size / 1e3:>8.0f} {verify_seconds(path):>8.2f}")
+    cases = [("LineStrips2D", n, per) for n in (1000, 2000, 4000) for per in (n, recording.CHUNK_ROWS)]
+    cases += [("Ellipses2D", 4000, 4000), ("Scalars", 8000, 8000)]
+    for kind, n, per in cases:
+        path = folder / f"{kind}_{n}_{per}.rrd"
+        rec = rr.RecordingStream("bench", recording_id=kind, send_properties=False)
+        rec.save(path)
+        data = _data(kind, rng, n)
+        for a in range(0, n, per):
+            b = min(a + per, n)
+            t = rr.TimeColumn("sim_time", duration=(np.arange(a, b) * 1000).astype("timedelta64[ns]"))
+            rec.send_columns("entity", indexes=[t], columns=_columns(kind, data[a:b]))
+        rec.flush()
+        rec.disconnect()
+        chunks = -(-n // per)
+        print(f"{kind:<13} {n:>5} {per:>10} {chunks:>6} {path.stat().st_size / 1e3:>8.0f} {verify_seconds(path):>8.2f}")
 
 
 def representative_runs() -> list[tuple[str, xr.Dataset]]:

@@ -1,6 +1,6 @@
 """Compare two study runs: every variable of every ``results/**/*.nc`` and ``reports/verification.csv``.
 
-    .venv/bin/python scripts/compare_results.py OLD_DIR NEW_DIR [--rtol 1e-10] [--quiet]
+    .venv/bin/python scripts/compare_results.py OLD_DIR NEW_DIR [--rtol 1e-10] [--quiet] [--under verification ...]
 
 ``OLD_DIR`` and ``NEW_DIR`` are working directories of two runs (each holding ``results/`` and
 ``reports/``, e.g. the clones ``scripts/time_default_study.sh`` leaves). A speed-up must change no
@@ -26,6 +26,7 @@ import argparse
 import csv
 import math
 import sys
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
@@ -149,11 +150,18 @@ class Comparison:
             self.numbers(f"{name}:{key}", num_a, num_b)
 
 
-def compare(old: Path, new: Path, rtol: float) -> Comparison:
-    """Compare the results of the runs in ``old`` and ``new``."""
+def _datasets(root: Path, under: Sequence[str]) -> set[Path]:
+    folders = [root / "results" / u for u in under] if under else [root / "results"]
+    files = {p for folder in folders for p in folder.rglob("*.nc")}
+    files |= {root / "results" / f"{u}.nc" for u in under if (root / "results" / f"{u}.nc").is_file()}
+    return {p.relative_to(root) for p in files}
+
+
+def compare(old: Path, new: Path, rtol: float, under: Sequence[str] = ()) -> Comparison:
+    """Compare the results of the runs in ``old`` and ``new`` (only ``results/<u>`` and ``results/<u>.nc`` if ``under``)."""
     out = Comparison(rtol, old, new)
-    files_a = {p.relative_to(old) for p in (old / "results").rglob("*.nc")}
-    files_b = {p.relative_to(new) for p in (new / "results").rglob("*.nc")}
+    files_a = _datasets(old, under)
+    files_b = _datasets(new, under)
     for missing in sorted(files_a ^ files_b):
         out.differ(f"{missing}: in {'the old' if missing in files_a else 'the new'} run only")
     for rel in sorted(files_a & files_b):
@@ -175,11 +183,14 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("new", type=Path, help="working directory of the second run")
     parser.add_argument("--rtol", type=float, default=1e-10, help="relative tolerance (default 1e-10)")
     parser.add_argument("--quiet", action="store_true", help="print the summary only")
+    parser.add_argument(
+        "--under", action="append", default=[], help="compare only results/UNDER/** and results/UNDER.nc (repeatable)"
+    )
     args = parser.parse_args(argv)
     for root in (args.old, args.new):
         if not (root / "results").is_dir():
             parser.error(f"{root} has no results/ folder")
-    result = compare(args.old.resolve(), args.new.resolve(), args.rtol)
+    result = compare(args.old.resolve(), args.new.resolve(), args.rtol, args.under)
     if not args.quiet:
         for line in result.differences:
             print(line)

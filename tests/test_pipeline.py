@@ -352,10 +352,13 @@ def test_logs_report_progress_and_no_empty_shell_commands(ci_study):
     assert "Shell command" not in proc.stdout + proc.stderr
     progress = re.compile(r": (\d+)/(\d+) (runs fitted|amplitude runs analysed), [\d.]+ s elapsed, ~[\d.]+ s left$")
     config = expected_config()
-    jobs = {"verify": config["verification"]["models"], "beyond": config["beyond"]["cases"]}
-    for folder, names in jobs.items():
-        logs = [ci_study.root / "logs" / folder / f"{name}.log" for name in names]
-        assert names and all(path.exists() for path in logs), logs
+    logs_root = ci_study.root / "logs"
+    # the verification fits in its batch jobs (logs/verify/<model>/batch<i>.log), the amplitude study in one job per case
+    verify_logs = [sorted((logs_root / "verify" / name).glob("batch*.log")) for name in config["verification"]["models"]]
+    beyond_logs = [[logs_root / "beyond" / f"{name}.log"] for name in config["beyond"]["cases"]]
+    for per_name in (verify_logs, beyond_logs):
+        logs = [path for paths in per_name for path in paths]
+        assert per_name and all(per_name) and all(path.exists() for path in logs), per_name
         for path in logs:
             lines = [m for m in map(progress.search, path.read_text().splitlines()) if m]
             assert lines, path
@@ -511,3 +514,12 @@ def test_report_has_the_nonlinear_sections(run, report):
     verification = html.split('<section id="nonlinear_verification">')[1].split("</section>")[0]
     assert "data:image/png;base64," in verification and 'href="verification.csv"' in verification
     assert html.count("<section id=") == len(set(re.findall(r'<section id="([^"]+)">', html)))
+
+
+def test_verification_jobs_split_as_the_step_says():
+    """simulate.smk's batch size and slot count are the step's (the scripts cut the inputs by them)."""
+    from calstudy.pipeline.steps.verify import BATCH_CASES, SLOTS
+
+    text = (REPO / "workflow" / "rules" / "simulate.smk").read_text()
+    assert re.search(r"^VERIFY_BATCH_CASES = (\d+)$", text, re.M).group(1) == str(BATCH_CASES)
+    assert re.search(r"^VERIFY_SLOTS = (\d+)$", text, re.M).group(1) == str(len(SLOTS))

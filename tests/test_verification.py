@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -191,3 +192,63 @@ def test_rows_say_whether_the_premises_hold_along_the_reference_run(nominal) -> 
             assert table["first_premise_failure_s"].values[row] == ref["time"].values[np.argmax(any_time)]
         else:
             assert np.isnan(table["first_premise_failure_s"].values[row])
+
+
+def test_split_jobs_give_the_table_and_trajectories_of_one_run(tmp_path) -> None:
+    """The workflow's jobs (two batches, a refinement round's two slots, the merge) write the same
+    table and trajectory files as step ``verify`` in one process, value for value (issue 12)."""
+    from calstudy.pipeline.provenance import Provenance
+    from calstudy.pipeline.steps import verify as step
+
+    # the weakly damped 212 Hz mode misses its uncertainty target over 4 periods: a refinement round runs
+    cases = {"weak": {"dx": 10.0, "dy": 10.0}, "nominal": {}, "stiff": {"dx": 10.0, "dy": 10.0, "kby": 1.2e12}}
+    settings = dict(model="single-slip", cases=cases, periods=4, refinements=1, recordings=False)
+    prov = Provenance("", "test")
+    step.run(**settings, output=str(tmp_path / "one.nc"), trajectories=str(tmp_path / "one"), provenance=prov)
+    tables, parts = [], []
+    for i in range(2):
+        tables.append(str(tmp_path / f"batch{i}.nc"))
+        parts.append(str(tmp_path / f"batch{i}"))
+        step.run_batch(**settings, index=i, count=2, output=tables[-1], trajectories=parts[-1], provenance=prov)
+    slots = [str(tmp_path / f"round1_slot{s}") for s in range(len(step.SLOTS))]
+    for s, folder in enumerate(slots):
+        step.run_refinement(**settings, round_index=1, slot=s, tables=tables, earlier=[], trajectories=folder, provenance=prov)
+    assert all(any(Path(f).iterdir()) for f in slots)  # both slots had runs to do
+    step.merge(
+        **settings,
+        tables=tables,
+        parts=parts,
+        rounds=[slots],
+        output=str(tmp_path / "split.nc"),
+        trajectories=str(tmp_path / "split"),
+        provenance=prov,
+    )
+    one, split = read_dataset(tmp_path / "one.nc"), read_dataset(tmp_path / "split.nc")
+    assert int(one["periods"].max()) > 4 * 4  # refined
+    assert set(one.variables) == set(split.variables)
+
+    def same(a, b) -> bool:
+        return all(np.array_equal(a[v].values, b[v].values, equal_nan=a[v].dtype.kind == "f") for v in a.variables)
+
+    assert same(one, split)
+    volatile = ("wall_time_s", "trajectories", "history")
+    kept = [{k: v for k, v in t.attrs.items() if k not in volatile} for t in (one, split)]
+    assert kept[0] == kept[1]
+    files = sorted(p.name for p in (tmp_path / "one").iterdir())
+    assert files == sorted(p.name for p in (tmp_path / "split").iterdir()) and len(files) == 3 * 2 * len(cases)
+    for name in files:
+        a, b = read_dataset(tmp_path / "one" / name), read_dataset(tmp_path / "split" / name)
+        assert same(a, b), name
+
+
+def test_batches_are_contiguous_and_cover_every_case() -> None:
+    from calstudy.pipeline.steps.verify import BATCH_CASES, batch_cases, batch_count
+
+    names = [f"c{i}" for i in range(18)]
+    count = batch_count(names)
+    assert count == -(-18 // BATCH_CASES)
+    parts = [batch_cases(names, i, count) for i in range(count)]
+    assert [n for part in parts for n in part] == names and max(map(len, parts)) - min(map(len, parts)) <= 1
+    assert batch_count(["one"]) == 1
+    with pytest.raises(ValueError, match="index = 2"):
+        batch_cases(names, 2, 2)

@@ -16,14 +16,94 @@ localrules:
     nonlinear_summaries,
 
 
+# The verification of a model runs as several jobs (calstudy.pipeline.steps.verify): batches of
+# cases (VERIFY_BATCH_CASES each, contiguous), then per refinement round two slot jobs (the
+# reference and half-amplitude runs, and the half-step runs, of every row still short of its
+# uncertainty target: the same length, so both cores finish together; nothing to refine, an empty
+# folder), then the merge into the model's table and trajectory folder. Every job builds the same
+# plan and the runs of a batch do not interact: the split changes no number (scripts/compare_results.py).
+# `calstudy run verify` does the same work in one process.
+
+#: Cases per batch job; the same as calstudy.pipeline.steps.verify.BATCH_CASES (tests/test_pipeline.py).
+VERIFY_BATCH_CASES = 5
+#: Refinement jobs per round; len(calstudy.pipeline.steps.verify.SLOTS).
+VERIFY_SLOTS = 2
+VERIFY_BATCHES = {m: max(1, -(-len(PLAN.verification_cases[m]) // VERIFY_BATCH_CASES)) for m in VERIFY_MODELS}
+VERIFY_ROUNDS = int(config["verification"]["refinements"])
+
+
+wildcard_constraints:
+    batch=r"\d+",
+    round=r"\d+",
+    slot=r"\d+",
+
+
+def verify_settings(wildcards) -> str:
+    return settings.as_json(settings.verify(config, PLAN.verification_cases[wildcards.model]))
+
+
+def verify_batch_tables(wildcards) -> list[str]:
+    return [f"results/verification/{wildcards.model}/batch{i}.nc" for i in range(VERIFY_BATCHES[wildcards.model])]
+
+
+def verify_round_folders(model: str, rounds: range) -> list[str]:
+    """The slot folders of refinement ``rounds`` (round by round, slot by slot)."""
+    return [f"results/verification/{model}/round{r}_slot{s}" for r in rounds for s in range(VERIFY_SLOTS)]
+
+
+rule verification_batch:
+    input:
+        code=step_sources("verify"),
+    output:
+        table=temp("results/verification/{model}/batch{batch}.nc"),
+        trajectories=temp(directory("results/verification/{model}/batch{batch}")),
+    params:
+        settings=verify_settings,
+        batches=lambda wildcards: VERIFY_BATCHES[wildcards.model],
+    threads: 1
+    log:
+        "logs/verify/{model}/batch{batch}.log",
+    benchmark:
+        "benchmarks/verify/{model}/batch{batch}.tsv"
+    resources:
+        mem_mb=4000,
+        runtime=30,
+    script:
+        "../scripts/verification_batch.py"
+
+
+rule verification_refine:
+    input:
+        code=step_sources("verify"),
+        tables=verify_batch_tables,
+        earlier=lambda wildcards: verify_round_folders(wildcards.model, range(1, int(wildcards.round))),
+    output:
+        trajectories=temp(directory("results/verification/{model}/round{round}_slot{slot}")),
+    params:
+        settings=verify_settings,
+    threads: 1
+    log:
+        "logs/verify/{model}/round{round}_slot{slot}.log",
+    benchmark:
+        "benchmarks/verify/{model}/round{round}_slot{slot}.tsv"
+    resources:
+        mem_mb=4000,
+        runtime=60,
+    script:
+        "../scripts/verification_refine.py"
+
+
 rule verify:
     input:
         code=step_sources("verify"),
+        tables=verify_batch_tables,
+        parts=lambda wildcards: [p[: -len(".nc")] for p in verify_batch_tables(wildcards)],
+        rounds=lambda wildcards: verify_round_folders(wildcards.model, range(1, VERIFY_ROUNDS + 1)),
     output:
         table="results/verification/{model}.nc",
         trajectories=directory("results/trajectories/{model}"),
     params:
-        settings=lambda wildcards: settings.as_json(settings.verify(config, PLAN.verification_cases[wildcards.model])),
+        settings=verify_settings,
     threads: 1
     log:
         "logs/verify/{model}.log",
@@ -31,7 +111,7 @@ rule verify:
         "benchmarks/verify/{model}.tsv"
     resources:
         mem_mb=4000,
-        runtime=60,
+        runtime=10,
     script:
         "../scripts/verify.py"
 

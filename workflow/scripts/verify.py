@@ -1,4 +1,4 @@
-"""Snakemake's call of step ``verify``; stand-alone: ``calstudy run verify --help``."""
+"""Snakemake's call of step ``verify``: the merge of its batch and refinement jobs (``calstudy run verify --help``)."""
 
 import json
 
@@ -7,10 +7,16 @@ from calstudy.pipeline.steps import verify
 
 sm = snakemake  # noqa: F821 - set by Snakemake
 args = ["--model", sm.wildcards.model, "--output", sm.output.table, "--trajectories", sm.output.trajectories]
+settings = json.loads(sm.params.settings)
+folders = list(sm.input.rounds)
+slots = len(verify.SLOTS)
 with logged(sm.log[0]):
-    verify.run(
+    verify.merge(
         model=sm.wildcards.model,
-        **json.loads(sm.params.settings),
+        **settings,
+        tables=list(sm.input.tables),
+        parts=list(sm.input.parts),
+        rounds=[folders[i : i + slots] for i in range(0, len(folders), slots)],
         output=sm.output.table,
         trajectories=sm.output.trajectories,
         provenance=Provenance.from_snakemake(sm, "verify", args),

@@ -92,7 +92,16 @@ __all__ = [
     "TINY_DAMPING_RATIO",
     "Progress",
     "Verification",
+    "VerificationPlan",
+    "plan_verification",
+    "refinement_plan",
+    "refinement_request",
+    "replace_rows",
+    "run_id",
+    "simulate_runs",
     "table_records",
+    "verification_rows",
+    "verification_table",
     "verify",
 ]
 
@@ -234,7 +243,49 @@ def _runs(
     return runs
 
 
-def verify(
+@dataclass(frozen=True)
+class VerificationPlan:
+    """What a verification simulates: the cases' eigenanalyses, the runs and their common length.
+
+    Built by :func:`plan_verification`; deterministic, so several jobs can build the same plan and
+    each simulate a part of :attr:`runs` (:func:`simulate_runs`), with the same result as one batch.
+
+    Attributes
+    ----------
+    model
+        The nip model.
+    given
+        The cases as given (name -> :class:`Parameters` or overrides), in order.
+    eigs
+        Case -> eigenanalysis of the linearised system.
+    runs
+        Three per oscillating mode and case (``reference``, ``half-amplitude``, ``half-step``).
+    n_steps
+        Steps of every run (the reference runs cover at least ``periods`` periods).
+    skipped
+        ``case:mode`` of the modes without oscillation.
+    periods, amplitude_ratio, steps_per_period, harmonics
+        The settings of :func:`verify`.
+    """
+
+    model: NipModel
+    given: Mapping[str, Parameters | Mapping[str, float]]
+    eigs: dict[str, Eigenanalysis]
+    runs: tuple[Run, ...]
+    n_steps: int
+    skipped: tuple[str, ...]
+    periods: int
+    amplitude_ratio: float
+    steps_per_period: float
+    harmonics: int
+
+    def case_runs(self, cases: Sequence[str], variants: Sequence[str] | None = None) -> list[Run]:
+        """The runs of ``cases`` (and of ``variants`` only, if given), in plan order."""
+        wanted = set(cases)
+        return [r for r in self.runs if r.case in wanted and (variants is None or r.variant in variants)]
+
+
+def plan_verification(
     model: NipModel,
     cases: Mapping[str, Parameters | Mapping[str, float]],
     modes: Sequence[int] | None = None,
@@ -243,44 +294,17 @@ def verify(
     periods: int = PERIODS,
     steps_per_period: float = STEPS_PER_PERIOD,
     harmonics: int = HARMONICS,
-    refinements: int = 0,
-) -> Verification:
-    """Verify the linear eigenvalues of ``model`` at each case by nonlinear simulation.
+) -> VerificationPlan:
+    """The runs :func:`verify` integrates (no simulation; one eigenanalysis per case).
 
-    All cases and modes are integrated in one batch. Rows whose growth-rate
-    uncertainty misses its target (a tenth of the tolerance) — typically a
-    weakly damped fast mode, which decays too little over ``periods`` periods
-    to resolve ``σ`` — are simulated again over as many more periods as the
-    fit's ``T^(-1/2)`` error law asks for (at most :data:`REFINE_MAX` times as
-    many), up to ``refinements`` times; the table's ``periods`` column says
-    how long each row's run was.
-
-    Parameters
-    ----------
-    model
-        The nip model.
-    cases
-        Name → parameter point (a :class:`Parameters` or overrides of the defaults).
-    modes
-        Mode indices (default: all, including the ~200 Hz pair). Modes
-        without oscillation (real eigenvalues) are skipped and listed in the
-        table's ``skipped_modes`` attribute.
-    amplitude_ratio
-        Initial amplitude relative to ``h1 - h0``.
-    periods
-        Whole periods of the excited mode in every reference run (at least);
-        the half-step runs cover half as many.
-    steps_per_period, harmonics
-        Integration step (per period of the excited mode) and harmonics
-        fitted as nuisance terms by the extraction.
+    Every run of the plan takes the same number of steps, chosen so that the longest-period
+    reference run covers ``periods`` periods (see :func:`verify` for the parameters).
     """
     if periods < 4:
         raise ValueError(f"periods = {periods} is not allowed: periods must be >= 4 (the half-step run fits half of them)")
     if not cases:
         raise ValueError("cases = {} is not allowed: give at least one parameter point")
-    started = time.perf_counter()
     n = len(model.dofs)
-    runs: list[Run] = []
     eigs: dict[str, Eigenanalysis] = {}
     skipped: list[str] = []
     planned: list[tuple[str, Parameters, list[int]]] = []
@@ -306,61 +330,121 @@ def verify(
     if not per_period:
         raise ValueError(f"no oscillating mode to verify for {model.name} (skipped: {', '.join(skipped)})")
     n_steps = math.ceil(periods * max(per_period) * (1.0 + 1e-6)) + 1
+    runs: list[Run] = []
     for case, p, ok in planned:
         amplitude = amplitude_ratio * float(p.h1 - p.h0)
         runs += _runs(model, case, p, eigs[case], ok, amplitude, steps_per_period, n_steps)
-    log.info("%s: verifying %d case(s), %d run(s), %d steps each", model.name, len(cases), len(runs), n_steps)
-    trajectories = simulate(model, runs, n_steps, label=f"verification {model.name}")
-    fits = []
-    progress = Progress(f"verification {model.name}", len(runs), "runs fitted")
+    return VerificationPlan(
+        model=model,
+        given=dict(cases),
+        eigs=eigs,
+        runs=tuple(runs),
+        n_steps=n_steps,
+        skipped=tuple(skipped),
+        periods=int(periods),
+        amplitude_ratio=float(amplitude_ratio),
+        steps_per_period=float(steps_per_period),
+        harmonics=int(harmonics),
+    )
+
+
+def run_id(model: NipModel, run: Run) -> str:
+    """The trajectory's name: ``<model>__<case>__mode<j>__<variant>`` (its file is ``<run_id>.nc``)."""
+    return f"{model.name}__{run.case}__mode{run.mode}__{run.variant}"
+
+
+def simulate_runs(plan: VerificationPlan, runs: Sequence[Run] | None = None) -> list[xr.Dataset]:
+    """Integrate ``runs`` (default: all of the plan) in one batch over the plan's ``n_steps``; one trajectory each.
+
+    The runs of a batch do not interact (each state is integrated on its own), so any split of
+    the plan's runs into batches gives the same trajectories as one batch.
+    """
+    runs = list(plan.runs if runs is None else runs)
+    log.info("%s: verifying %d case(s), %d run(s), %d steps each", plan.model.name, len(plan.eigs), len(runs), plan.n_steps)
+    trajectories = simulate(plan.model, runs, plan.n_steps, label=f"verification {plan.model.name}")
     for run, ds in zip(runs, trajectories, strict=True):
-        set_attributes(ds, {"run_id": f"{model.name}__{run.case}__mode{run.mode}__{run.variant}"})
-        fits.append(extract_mode(ds, eigs[run.case], run.mode, harmonics=harmonics))
+        set_attributes(ds, {"run_id": run_id(plan.model, run)})
+    return trajectories
+
+
+def _key(ds: xr.Dataset) -> tuple[str, int, str]:
+    return str(ds.attrs["case"]), int(ds.attrs["mode"]), str(ds.attrs["variant"])
+
+
+def verification_rows(plan: VerificationPlan, trajectories: Sequence[xr.Dataset]) -> tuple[list[dict[str, Any]], list[ModalFit]]:
+    """Fit every trajectory and compare; one row per (case, mode) whose reference run is among ``trajectories``.
+
+    Rows are in the plan's order (case, then mode); each needs the row's three runs. Returns the
+    rows and the fits (in the order of ``trajectories``).
+    """
+    fits = []
+    progress = Progress(f"verification {plan.model.name}", len(trajectories), "runs fitted")
+    for ds in trajectories:
+        case, mode, _ = _key(ds)
+        fits.append(extract_mode(ds, plan.eigs[case], mode, harmonics=plan.harmonics))
         progress.step()
+    by_key = {_key(ds): (ds, f) for ds, f in zip(trajectories, fits, strict=True)}
+    runs = {(r.case, r.mode, r.variant): r for r in plan.runs}
     rows = []
-    by_key = {(r.case, r.mode, r.variant): (r, ds, f) for r, ds, f in zip(runs, trajectories, fits, strict=True)}
-    for case, eig in eigs.items():
+    n = len(plan.model.dofs)
+    for case, eig in plan.eigs.items():
         for j in range(n):
             if (case, j, "reference") not in by_key:
                 continue
-            rows.append(_row(model, case, j, eig, by_key, harmonics))
-    for _ in range(refinements):
-        short = [r for r in rows if not r["uncertainty_pass"] and not r["growth_rate_judged_absolutely"]]
-        if not short:
-            break
-        # the fit's error falls like T^(-1/2) (random-walk model of the residuals): lengthen the run
-        # by the factor that brings the worst row to ~0.6 of the target (the step-halving part of u
-        # does not shrink), at most REFINE_MAX times
-        worst = max(float(r["growth_rate_relative_uncertainty"]) for r in short) / UNCERTAINTY_TARGET
-        factor = int(min(REFINE_MAX, max(2, math.ceil(3.0 * worst**2))))
-        periods *= factor
-        log.info("%s: %d row(s) miss the uncertainty target; again over %d periods", model.name, len(short), periods)
-        for case in dict.fromkeys(r["case"] for r in short):
-            wanted = [int(r["mode"]) for r in short if r["case"] == case]
-            again = verify(
-                model,
-                {case: cases[case]},
-                wanted,
-                amplitude_ratio=amplitude_ratio,
-                periods=periods,
-                steps_per_period=steps_per_period,
-                harmonics=harmonics,
-                refinements=0,
-            )
-            redo = {(case, int(m)) for m in wanted}
-            trajectories = [
-                t for t in trajectories if (t.calstudy.case, t.calstudy.attr("mode")) not in redo
-            ] + again.trajectories
-            fits = fits + again.fits
-            new_rows = {(rec["case"], int(rec["mode"])): rec for rec in table_records(again.table)}
-            rows = [new_rows.get((r["case"], int(r["mode"])), r) for r in rows]
-    table = _table(rows)
+            keyed = {v: (runs[(case, j, v)], *by_key[(case, j, v)]) for v in ("reference", "half-amplitude", "half-step")}
+            rows.append(_row(plan.model, case, j, eig, keyed, plan.harmonics))
+    return rows, fits
+
+
+def refinement_request(rows: Sequence[Mapping[str, Any]], periods: int) -> tuple[int, dict[str, list[int]]]:
+    """Which rows to simulate again, and over how many periods (one round of :func:`verify`'s refinement).
+
+    Rows whose growth-rate uncertainty misses its target (relative rows only) are run again over
+    ``periods × factor`` periods; the fit's error falls like ``T^(-1/2)`` (random-walk model of the
+    residuals), so the factor brings the worst row to ~0.6 of the target (the step-halving part of
+    ``u`` does not shrink), at most :data:`REFINE_MAX`. Returns the new ``periods`` and
+    case -> modes, in row order (empty: nothing to refine, ``periods`` unchanged).
+    """
+    short = [r for r in rows if not r["uncertainty_pass"] and not r["growth_rate_judged_absolutely"]]
+    if not short:
+        return periods, {}
+    worst = max(float(r["growth_rate_relative_uncertainty"]) for r in short) / UNCERTAINTY_TARGET
+    factor = int(min(REFINE_MAX, max(2, math.ceil(3.0 * worst**2))))
+    wanted: dict[str, list[int]] = {}
+    for r in short:
+        wanted.setdefault(str(r["case"]), []).append(int(r["mode"]))
+    return periods * factor, wanted
+
+
+def refinement_plan(plan: VerificationPlan, case: str, modes: Sequence[int], periods: int) -> VerificationPlan:
+    """The plan of one case's refinement: its ``modes`` again over ``periods`` periods (same settings)."""
+    return plan_verification(
+        plan.model,
+        {case: plan.given[case]},
+        modes,
+        amplitude_ratio=plan.amplitude_ratio,
+        periods=periods,
+        steps_per_period=plan.steps_per_period,
+        harmonics=plan.harmonics,
+    )
+
+
+def replace_rows(rows: Sequence[Mapping[str, Any]], new: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
+    """``rows`` with the rows of the same (case, mode) in ``new`` put in their place."""
+    by_key = {(r["case"], int(r["mode"])): dict(r) for r in new}
+    return [by_key.get((r["case"], int(r["mode"])), dict(r)) for r in rows]
+
+
+def verification_table(plan: VerificationPlan, rows: Sequence[Mapping[str, Any]], wall_time: float) -> xr.Dataset:
+    """The table of ``rows`` with the attributes stating the criteria (``wall_time`` in ``wall_time_s``)."""
+    table = _table([dict(r) for r in rows])
+    harmonics, amplitude_ratio = plan.harmonics, plan.amplitude_ratio
     set_attributes(
         table,
         dict(
-            model=model.name,
+            model=plan.model.name,
             integrator=INTEGRATOR,
-            steps_per_period=float(steps_per_period),
+            steps_per_period=float(plan.steps_per_period),
             stability_theta=float(STABILITY_THETA),
             amplitude_criterion=(
                 f"initial amplitude max|q(0)| = {amplitude_ratio:g} x (h1 - h0) along Re(x_j); linear if halving it changes "
@@ -385,12 +469,90 @@ def verify(
                 f"{harmonics} amplitude-modulated harmonics of the mode as nuisance terms; "
                 "eta = y^H B z (left-eigenvector projection)"
             ),
-            steps=int(n_steps),
-            skipped_modes=", ".join(skipped) if skipped else "none",
+            steps=int(plan.n_steps),
+            skipped_modes=", ".join(plan.skipped) if plan.skipped else "none",
         ),
     )
+    set_attributes(table, {"wall_time_s": float(wall_time)})
+    return table
+
+
+def verify(
+    model: NipModel,
+    cases: Mapping[str, Parameters | Mapping[str, float]],
+    modes: Sequence[int] | None = None,
+    *,
+    amplitude_ratio: float = AMPLITUDE_RATIO,
+    periods: int = PERIODS,
+    steps_per_period: float = STEPS_PER_PERIOD,
+    harmonics: int = HARMONICS,
+    refinements: int = 0,
+) -> Verification:
+    """Verify the linear eigenvalues of ``model`` at each case by nonlinear simulation.
+
+    All cases and modes are integrated in one batch. Rows whose growth-rate
+    uncertainty misses its target (a tenth of the tolerance) — typically a
+    weakly damped fast mode, which decays too little over ``periods`` periods
+    to resolve ``σ`` — are simulated again over as many more periods as the
+    fit's ``T^(-1/2)`` error law asks for (at most :data:`REFINE_MAX` times as
+    many), up to ``refinements`` times; the table's ``periods`` column says
+    how long each row's run was.
+
+    The same pieces run as separate jobs in the workflow (:mod:`calstudy.pipeline.steps.verify`):
+    :func:`plan_verification`, :func:`simulate_runs` on parts of the plan, :func:`verification_rows`,
+    :func:`refinement_request` and :func:`refinement_plan` per round, :func:`verification_table`.
+
+    Parameters
+    ----------
+    model
+        The nip model.
+    cases
+        Name → parameter point (a :class:`Parameters` or overrides of the defaults).
+    modes
+        Mode indices (default: all, including the ~200 Hz pair). Modes
+        without oscillation (real eigenvalues) are skipped and listed in the
+        table's ``skipped_modes`` attribute.
+    amplitude_ratio
+        Initial amplitude relative to ``h1 - h0``.
+    periods
+        Whole periods of the excited mode in every reference run (at least);
+        the half-step runs cover half as many.
+    steps_per_period, harmonics
+        Integration step (per period of the excited mode) and harmonics
+        fitted as nuisance terms by the extraction.
+    """
+    started = time.perf_counter()
+    plan = plan_verification(
+        model,
+        cases,
+        modes,
+        amplitude_ratio=amplitude_ratio,
+        periods=periods,
+        steps_per_period=steps_per_period,
+        harmonics=harmonics,
+    )
+    trajectories = simulate_runs(plan)
+    rows, fits = verification_rows(plan, trajectories)
+    for _ in range(refinements):
+        periods, wanted = refinement_request(rows, periods)
+        if not wanted:
+            break
+        log.info(
+            "%s: %d row(s) miss the uncertainty target; again over %d periods",
+            model.name,
+            sum(map(len, wanted.values())),
+            periods,
+        )
+        for case, case_modes in wanted.items():
+            again = refinement_plan(plan, case, case_modes, periods)
+            redone = simulate_runs(again)
+            new_rows, new_fits = verification_rows(again, redone)
+            redo = {(case, int(m)) for m in case_modes}
+            trajectories = [t for t in trajectories if (t.calstudy.case, t.calstudy.attr("mode")) not in redo] + redone
+            fits = fits + new_fits
+            rows = replace_rows(rows, new_rows)
     wall = time.perf_counter() - started
-    set_attributes(table, {"wall_time_s": wall})
+    table = verification_table(plan, rows, wall)
     log.info("%s: verification done in %.1f s", model.name, wall)
     return Verification(table=table, trajectories=trajectories, fits=fits, wall_time=wall)
 
@@ -400,9 +562,9 @@ def _rel(a: float, b: float) -> float:
 
 
 def _row(model: NipModel, case: str, j: int, eig: Eigenanalysis, by_key: Mapping, harmonics: int) -> dict[str, Any]:
-    ref_run, ref_ds, ref = by_key[(case, j, "reference")]
-    _, _, half_amp = by_key[(case, j, "half-amplitude")]
-    _, _, half_step = by_key[(case, j, "half-step")]
+    ref_run, ref_ds, ref = by_key["reference"]
+    _, _, half_amp = by_key["half-amplitude"]
+    _, _, half_step = by_key["half-step"]
     lam = complex(eig.eigenvalues[j])
     f_lin = lam.imag / (2.0 * np.pi)
     sigma_lin = lam.real

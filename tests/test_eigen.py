@@ -122,3 +122,105 @@ def test_table_prints_one_line_per_eigenvalue_and_keeps_the_rows() -> None:
         assert f == pytest.approx(lam.imag / (2 * np.pi), abs=5e-5)
         assert sigma == pytest.approx(lam.real, rel=1e-5)
         assert row["frequency_hz"] == pytest.approx(f, abs=5e-5)
+
+
+# -- the two routes (issue 12): standard eigenproblem of B⁻¹A, ggev pencil for ill-conditioned points -------------
+
+
+def _assert_same_analysis(fast, ref, rtol: float) -> None:
+    """Eigenvalues relative to |λ|, vectors and condition numbers relative to their size, per point."""
+    scale = np.abs(ref.eigenvalues)
+    assert np.all(np.abs(fast.eigenvalues - ref.eigenvalues) <= rtol * scale)
+    for key in ("right", "left"):
+        x, y = getattr(fast, key), getattr(ref, key)
+        size = np.max(np.abs(y), axis=-2, keepdims=True)
+        assert np.all(np.abs(x - y) <= rtol * size), key
+    np.testing.assert_allclose(fast.condition, ref.condition, rtol=rtol)
+
+
+@pytest.mark.parametrize(
+    ("name", "overrides"),
+    [
+        ("two-roller", {"kby": np.linspace(4e11, 1.6e12, 40)}),
+        ("two-roller", {"d1x": np.linspace(0.0, 3000.0, 20), "slip1": 1e-4}),
+        ("single-slip", {"dx": np.array([0.0, 50.0, 500.0]), "slip": 1e-4}),
+        ("single-stick", {"slip": np.array([-0.05, 0.0, 0.03])}),
+        ("two-roller-stick", {"kby": np.array([4e11, 8.5e11, 1.6e12])}),
+    ],
+)
+def test_standard_route_equals_the_pencil_route(name: str, overrides: dict) -> None:
+    """Away from Jordan blocks the standard route keeps every point and agrees with ggev to 1e-10."""
+    model = get_model(name)
+    system = linearize(model, model.parameters(**overrides))
+    fast = eigenanalysis(system)
+    ref = eigenanalysis(system, method="pencil")
+    assert not np.any(fast.pencil_points) and np.all(ref.pencil_points)
+    _assert_same_analysis(fast, ref, 1e-10)
+
+
+def test_compiled_vector_pass_equals_the_numpy_one() -> None:
+    """The standard route's normalisation: compiled kernel and numpy version agree to 1e-12."""
+    from calstudy.physics.kernels import use_kernels
+
+    model = get_model("two-roller")
+    system = linearize(model, model.parameters(kby=np.linspace(4e11, 1.6e12, 30), slip2=5e-5))
+    compiled = eigenanalysis(system)
+    with use_kernels(False):
+        plain = eigenanalysis(system)
+    _assert_same_analysis(compiled, plain, 1e-12)
+
+
+def _flutter_pair(gap: np.ndarray):
+    """A 2-dof circulatory system ``m q̈ + [[k1, c], [-c, k2]] q = 0`` with ``c = (1 - gap)(k2 - k1)/2``.
+
+    At ``gap = 0`` the stiffness matrix has a defective double eigenvalue: ``λ`` is a double,
+    non-semisimple pair (a Jordan block, the coalescence of Sec. 2's flutter).
+    """
+    from calstudy.numerics.linearization import LinearSystem
+
+    gap = np.asarray(gap, dtype=float)
+    m, k1, k2 = 1000.0, 1.0e6, 2.0e6
+    c = (1.0 - gap) * (k2 - k1) / 2.0
+    zero = np.zeros_like(gap)
+    stiffness = np.stack([np.stack([k1 + zero, c], -1), np.stack([-c, k2 + zero], -1)], -2)
+    sym = 0.5 * (stiffness + np.swapaxes(stiffness, -1, -2))
+    eye = np.broadcast_to(np.eye(2), stiffness.shape)
+    return LinearSystem(
+        "flutter pair", ("a", "b"), m * eye, 10.0 * eye, sym, stiffness - sym, np.zeros((*gap.shape, 2, 2, 2)), None
+    )
+
+
+def test_jordan_block_is_handed_over_to_the_pencil_route() -> None:
+    """At the Jordan block the right-vector matrix is nearly singular: κ' passes the bound and ggev decides.
+
+    There the standard route alone differs from ggev by far more than 1e-10 (both are only accurate to
+    ~sqrt(ε) at a defective eigenvalue; ggev is the reference); a batch hands over only that point.
+    """
+    from calstudy.numerics.eigen import STANDARD_MAX_CONDITION, _standard_route
+
+    at = _flutter_pair(0.0)
+    kappa = _standard_route(at)[-1]
+    assert kappa > STANDARD_MAX_CONDITION
+    auto = eigenanalysis(at)
+    ref = eigenanalysis(at, method="pencil")
+    assert bool(auto.pencil_points)
+    for key in ("eigenvalues", "right", "left", "condition"):
+        np.testing.assert_array_equal(getattr(auto, key), getattr(ref, key))
+    standard = eigenanalysis(at, method="standard")
+    assert np.max(np.abs(standard.eigenvalues - ref.eigenvalues) / np.abs(ref.eigenvalues)) > 1e-10
+    # a batch around the block: the far points stay on the standard route, the block goes to ggev
+    gaps = np.array([1e-2, 1e-4, 0.0, 1e-4, 1e-2])
+    batch = eigenanalysis(_flutter_pair(gaps))
+    np.testing.assert_array_equal(batch.pencil_points, [False, False, True, False, False])
+    np.testing.assert_array_equal(batch.eigenvalues[2], ref.eigenvalues)
+    far = eigenanalysis(_flutter_pair(gaps[[0, 1, 3, 4]]), method="pencil")
+    kept = batch.eigenvalues[[0, 1, 3, 4]]
+    assert np.all(np.abs(kept - far.eigenvalues) <= 1e-10 * np.abs(far.eigenvalues))
+
+
+def test_bad_eigen_method_names_the_key_and_value() -> None:
+    from calstudy.physics.parameters import ParameterError
+
+    model = get_model("single-slip")
+    with pytest.raises(ParameterError, match=r"method.*qz"):
+        eigenanalysis(linearize(model, model.parameters()), method="qz")

@@ -4,15 +4,27 @@ All figures are for the ``two-roller`` model at Table 1 values, measured in one
 run on the machine it runs on (``docs/numerics.md`` says which statements of the
 documentation each figure backs):
 
-* ``linear_points_per_s`` — end to end over a ``k_by`` sweep: nonlinear nip
-  forces, numerical linearisation, scaled generalised eigenproblem with left
-  and right eigenvectors (:func:`calstudy.numerics.linearization.linearize` +
-  :func:`calstudy.numerics.eigen.eigenanalysis`).
-* ``eig_only_points_per_s`` — LAPACK alone (``ggev`` through
+* ``linear_points_per_s`` — end to end over a ``k_by`` sweep, the default routes:
+  nip Jacobians, eigenvalues with left and right eigenvectors and condition numbers
+  (:func:`calstudy.numerics.linearization.linearize` +
+  :func:`calstudy.numerics.eigen.eigenanalysis`; analytic Jacobians, the standard
+  eigenproblem with the ``ggev`` hand-over).
+* ``linear_reference_points_per_s`` — the same end to end by the reference routes, the
+  linear stage before issue 12: numerical Jacobians (``method="numerical"``) and the
+  scaled ``ggev`` pencil for every point (``method="pencil"``). The "before" figure;
+  ``linear_speedup_over_reference`` is the ratio.
+* ``jacobian_points_per_s``, ``jacobian_reference_points_per_s`` — the linearisation
+  alone (analytic, numerical).
+* ``eig_only_points_per_s`` — LAPACK ``ggev`` alone (through
   :func:`scipy.linalg.eig`) on the very same scaled pencils.
 * ``numpy_eig_points_per_s`` — the recipe a numpy user writes on the very same
   first-order matrices: ``np.linalg.eig(np.linalg.solve(B, A))`` followed by
   ``np.linalg.inv`` of the right eigenvectors (for the left ones).
+  ``linear_fraction_of_numpy_eig`` is ``linear_points_per_s`` over it (issue 12 asks
+  for >= 0.8): both are timed alternately in the same loop, so that a machine shared
+  with other work slows both alike; ``linear_fraction_of_eig_only`` likewise for ``ggev``.
+* ``pencil_fraction`` — the fraction of the sweep's points the default route handed
+  over to ``ggev`` (their condition numbers, :data:`calstudy.numerics.eigen.STANDARD_MAX_CONDITION`).
 * ``linear_points_per_s_<N>`` — the end-to-end rate at grid sizes 10², 10³, 10⁴
   (cost grows linearly with the grid when the rate is flat).
 * ``rhs_evals_per_s`` — states per second of the full first-order right-hand
@@ -42,6 +54,17 @@ from calstudy.numerics.linearization import linearize
 from calstudy.physics.models import get_model
 
 __all__ = ["run_benchmarks"]
+
+
+def _best_rates(works: dict[str, Callable[[], int]], repeats: int) -> dict[str, float]:
+    """As :func:`_best_rate` for several works, run alternately in each repeat (same conditions for all)."""
+    best = dict.fromkeys(works, 0.0)
+    for _ in range(repeats):
+        for key, work in works.items():
+            t0 = time.perf_counter()
+            items = work()
+            best[key] = max(best[key], items / (time.perf_counter() - t0))
+    return best
 
 
 def _best_rate(work: Callable[[], int], repeats: int) -> float:
@@ -87,6 +110,10 @@ def run_benchmarks(points: int = 2000, quick: bool = False) -> dict[str, float |
         eigenanalysis(linearize(model, p))
         return points
 
+    def reference() -> int:
+        eigenanalysis(linearize(model, p, method="numerical"), method="pencil")
+        return points
+
     def lapack_only() -> int:
         scipy.linalg.eig(a_s, b_s, left=True, right=True)
         return points
@@ -96,10 +123,22 @@ def run_benchmarks(points: int = 2000, quick: bool = False) -> dict[str, float |
         np.linalg.inv(vectors)
         return points
 
-    out["linear_points_per_s"] = _best_rate(end_to_end, repeats)
-    out["eig_only_points_per_s"] = _best_rate(lapack_only, repeats)
-    out["numpy_eig_points_per_s"] = _best_rate(numpy_recipe, repeats)
-    out["linear_fraction_of_eig_only"] = float(out["linear_points_per_s"]) / float(out["eig_only_points_per_s"])
+    end_to_end()  # compiles (or loads from numba's cache) the eigenvector pass before timing
+    rates = _best_rates(
+        {"linear": end_to_end, "numpy": numpy_recipe, "ggev": lapack_only},
+        repeats if quick else 2 * repeats + 1,
+    )
+    out["linear_points_per_s"] = rates["linear"]
+    out["eig_only_points_per_s"] = rates["ggev"]
+    out["numpy_eig_points_per_s"] = rates["numpy"]
+    out["linear_fraction_of_eig_only"] = rates["linear"] / rates["ggev"]
+    out["linear_fraction_of_numpy_eig"] = rates["linear"] / rates["numpy"]
+    out["linear_reference_points_per_s"] = _best_rate(reference, repeats)
+    out["linear_speedup_over_reference"] = rates["linear"] / float(out["linear_reference_points_per_s"])
+    out["jacobian_points_per_s"] = _best_rate(lambda: (linearize(model, p), points)[1], repeats)
+    out["jacobian_reference_points_per_s"] = _best_rate(lambda: (linearize(model, p, method="numerical"), points)[1], repeats)
+    pencil = eigenanalysis(system).pencil_points
+    out["pencil_fraction"] = float(np.mean(pencil)) if pencil is not None else float("nan")
     for n in (100, 1000) if quick else (100, 1000, 10000):
         pn = sweep_params(n)
         out[f"linear_points_per_s_{n}"] = _best_rate(lambda pn=pn, n=n: (eigenanalysis(linearize(model, pn)), n)[1], repeats)

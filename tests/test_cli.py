@@ -81,3 +81,29 @@ def test_eig_json_carries_the_premises_and_keeps_its_keys(tmp_path):
     assert web["margin"] < 0 and web["holds"] is False and out["validity"]["valid"] is False
     table = _calstudy("eig", "two-roller", "--set", "slip1=0.01", cwd=tmp_path)
     assert table.returncode == 0 and "premises violated: " in table.stdout and "web_force_balance" in table.stdout
+
+
+def test_bench_prints_before_and_after_figures_of_the_linear_stage(tmp_path):
+    """``calstudy bench``: the default routes, the reference routes (before issue 12) and the numpy recipe, in one run.
+
+    Figures only, no timing asserted: every rate is positive and each ratio is the quotient of the figures it names.
+    """
+    import json
+
+    out = _calstudy("bench", "--format", "json", "--quick", "--points", "40", cwd=tmp_path)
+    assert out.returncode == 0, out.stderr
+    data = json.loads(out.stdout)
+    for key in (
+        "linear_points_per_s",
+        "linear_reference_points_per_s",
+        "numpy_eig_points_per_s",
+        "eig_only_points_per_s",
+        "jacobian_points_per_s",
+        "jacobian_reference_points_per_s",
+    ):
+        assert data[key] > 0, key
+    linear = data["linear_points_per_s"]
+    assert data["linear_fraction_of_numpy_eig"] == linear / data["numpy_eig_points_per_s"]
+    assert data["linear_fraction_of_eig_only"] == linear / data["eig_only_points_per_s"]
+    assert data["linear_speedup_over_reference"] == linear / data["linear_reference_points_per_s"]
+    assert data["pencil_fraction"] == 0.0  # Table 1's k_by sweep has no Jordan block

@@ -26,8 +26,6 @@ from pathlib import Path
 
 from calstudy.physics.models import MODELS, get_model
 from calstudy.physics.parameters import ParameterError, parse_assignment
-from calstudy.presentation.recording import RecordingWriter
-from calstudy.presentation.streaming import BLOCK_STEPS, stream_modal_run
 
 __all__ = ["DEFAULT_URL", "add_simulate_parser", "main", "simulate"]
 
@@ -69,7 +67,9 @@ def _configure(parser: argparse.ArgumentParser) -> None:
         metavar="URL",
         help=f"stream to a running viewer (default URL {DEFAULT_URL})",
     )
-    parser.add_argument("--block-steps", type=_positive_int, default=BLOCK_STEPS, help="integration steps per block")
+    parser.add_argument(
+        "--block-steps", type=_positive_int, default=None, help="integration steps per block (default: streaming.BLOCK_STEPS)"
+    )
     parser.add_argument("--quiet", action="store_true", help="no progress lines")
     parser.set_defaults(func=simulate)
 
@@ -86,7 +86,10 @@ def add_simulate_parser(subparsers: argparse._SubParsersAction) -> None:
 
 def simulate(args: argparse.Namespace) -> int:
     """Run ``calstudy simulate``; returns the exit status (2: bad input, message on stderr)."""
-    import rerun as rr
+    import rerun as rr  # imported here: `calstudy --help` and the other subcommands do not load Rerun
+
+    from calstudy.presentation.recording import RecordingWriter
+    from calstudy.presentation.streaming import BLOCK_STEPS, stream_modal_run
 
     if args.rrd is None and args.connect is None:
         print("calstudy simulate: error: give --rrd FILE, --connect [URL] or both", file=sys.stderr)
@@ -120,7 +123,7 @@ def simulate(args: argparse.Namespace) -> int:
             amplitude=args.amplitude,
             duration=args.duration,
             writer=writer,
-            block_steps=args.block_steps,
+            block_steps=args.block_steps or BLOCK_STEPS,
             progress=progress,
         )
     except ValueError as exc:

@@ -1,4 +1,4 @@
-"""Command line: ``calstudy eig``, ``calstudy bench`` and ``calstudy run STEP``.
+"""Command line: ``calstudy eig``, ``calstudy variants``, ``calstudy simulate``, ``calstudy bench`` and ``calstudy run STEP``.
 
 ``calstudy eig MODEL [--set KEY=VALUE]... [--variant NAME]... [--format table|json]`` prints the
 eigenvalues of the linearised model at the given parameters (SI units). The
@@ -28,6 +28,10 @@ order applied (empty for the faithful model). ``calstudy variants [--format tabl
 every variant; its JSON is the contract
 ``{"variants": [{"name": str, "description": str, "erratum": str | null}, ...]}``.
 
+``calstudy simulate MODEL --mode N --amplitude A --duration T [--rrd FILE] [--connect URL]``
+integrates one mode-shaped run and streams it to Rerun block by block
+(:mod:`calstudy.cli_simulate`).
+
 ``calstudy run STEP ...`` runs one step of the study pipeline on its own, through the same
 function the Snakemake workflow calls (:mod:`calstudy.pipeline.run`; ``calstudy run --help``
 lists the steps).
@@ -43,6 +47,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from calstudy import __version__
+from calstudy.cli_simulate import add_simulate_parser
 from calstudy.numerics.variant_linear import variant_eigenanalysis
 from calstudy.physics.models import MODELS, get_model
 from calstudy.physics.parameters import ParameterError, parse_assignment
@@ -198,6 +203,7 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--quick", action="store_true", help="fewer repetitions (for tests)")
     bench.set_defaults(func=_bench)
     add_run_parser(sub)
+    add_simulate_parser(sub)
     return parser
 
 

@@ -15,6 +15,12 @@
 #
 # Extra arguments after `--` go to snakemake (e.g. `-- --configfile config/ci.yaml`).
 # On a shared machine the figures are upper bounds: the script prints the load average too.
+#
+# The compiled kernels (numba, cache=True) are cached next to the sources, in the clone's
+# __pycache__: a fresh clone compiles them in its first jobs, each job that starts before the
+# cache is written compiling them again. WARM=1 (the default) compiles them before the clock starts
+# (as any earlier use of the installed environment would have) and prints how long that took;
+# WARM=0 times the study with a cold cache.
 set -euo pipefail
 
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -36,6 +42,30 @@ echo "clone: $work at $(git -C "$work" rev-parse --short HEAD) ($rev)"
 echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg) on $(nproc) cores"
 
 cd "$work"
+if [[ ${WARM:-1} != 0 ]]; then
+    warm_start=$(date +%s.%N)
+    PYTHONPATH="$work/src" "$venv_bin/python" - <<'PY'
+# every faithful model once, scalar and batched: the nip forces, the linear stage, a two-step simulation
+import numpy as np
+
+from calstudy.numerics.eigen import eigenanalysis
+from calstudy.numerics.linearization import linearize
+from calstudy.physics.models import MODELS, get_model
+from calstudy.studies.simulation import modal_run, simulate
+
+for name in MODELS:
+    model = get_model(name)
+    p = model.parameters()
+    batch = model.parameters(kby=np.array([1.0, 1.1]) * float(p.kby))
+    eigenanalysis(linearize(model, batch))
+    eig = eigenanalysis(linearize(model, p))
+    p2 = model.parameters(kby=1.1 * float(p.kby))
+    runs = [modal_run(model, p, eig, 0, 1e-9, case="warm"), modal_run(model, p2, eig, 0, 1e-9, case="warm")]
+    simulate(model, runs[:1], 2)  # one parameter point
+    simulate(model, runs, 2)  # a batch over parameter points
+PY
+    printf 'compiled kernels warmed in %.1f s (WARM=0: time the study with a cold cache)\n' "$(echo "$(date +%s.%N) - $warm_start" | bc)"
+fi
 start=$(date +%s.%N)
 status=0
 PATH="$venv_bin:$PATH" PYTHONPATH="$work/src" snakemake -j2 reports "$@" >"$work/snakemake.out" 2>&1 || status=$?

@@ -404,16 +404,25 @@ def _finish_kernel(
     w: np.ndarray,
     m_diag: np.ndarray,
     lam_o: np.ndarray,
-    right: np.ndarray,
-    left: np.ndarray,
     cond: np.ndarray,
     kappa: np.ndarray,
 ) -> None:
-    """:func:`_finish_numpy` for a diagonal ``M`` as loops over the points (compiled by numba, one pass)."""
+    """:func:`_finish_numpy` for a diagonal ``M`` as loops over the points (compiled by numba, one pass).
+
+    Writes the right vectors over ``vec`` and the left ones over ``inv`` (point by point, through a
+    copy of the point's matrices): no new arrays of vectors, whose first touch costs as much as the pass.
+    """
     points, size = lam.shape
     n = size // 2
+    rs = np.ones(size)
+    x = np.empty((size, size), dtype=vec.dtype)
+    u_rows = np.empty((size, size), dtype=inv.dtype)
     for p in range(points):
         wp = w[p]
+        for i in range(n, size):
+            rs[i] = 1.0 / (wp * m_diag[p, i - n])
+        x[:, :] = vec[p]
+        u_rows[:, :] = inv[p]
         kap = 0.0
         for j in range(size):
             k = order[p, j]
@@ -422,30 +431,30 @@ def _finish_kernel(
             best = -1.0
             bi = 0
             for i in range(n):
-                a2 = vec[p, i, k].real ** 2 + vec[p, i, k].imag ** 2
+                a2 = x[i, k].real ** 2 + x[i, k].imag ** 2
                 nq += a2
                 if a2 > best:
                     best = a2
                     bi = i
             nv = 0.0
             for i in range(n, size):
-                nv += vec[p, i, k].real ** 2 + vec[p, i, k].imag ** 2
-            pv = vec[p, bi, k]
+                nv += x[i, k].real ** 2 + x[i, k].imag ** 2
+            pv = x[bi, k]
             alpha = np.conj(pv) / (abs(pv) * np.sqrt(nq + wp * wp * nv))
             walpha = wp * alpha
             for i in range(n):
-                right[p, i, j] = vec[p, i, k] * alpha
+                vec[p, i, j] = x[i, k] * alpha
             for i in range(n, size):
-                right[p, i, j] = vec[p, i, k] * walpha
+                vec[p, i, j] = x[i, k] * walpha
+            inv_alpha = 1.0 / alpha
             su = 0.0
             sy = 0.0
             for i in range(size):
-                u = inv[p, k, i]
+                u = u_rows[k, i]
                 au = u.real**2 + u.imag**2
-                rs = 1.0 if i < n else 1.0 / (wp * m_diag[p, i - n])
-                left[p, i, j] = np.conj(u * (rs / alpha))
+                inv[p, i, j] = np.conj(u * (rs[i] * inv_alpha))
                 su += au
-                sy += au * rs * rs
+                sy += au * rs[i] * rs[i]
             if not su <= kap:  # also NaN
                 kap = su
             cond[p, j] = np.sqrt(sy) / abs(alpha)
@@ -462,7 +471,8 @@ def _finish_compiled(
 
     The numpy version spends about as long as :func:`numpy.linalg.inv` in a dozen passes over the
     vectors; the kernel makes one (tests/test_eigen.py compares both to 1e-12). Switched off with the
-    faithful models' compiled forces (:func:`calstudy.physics.kernels.use_kernels`).
+    faithful models' compiled forces (:func:`calstudy.physics.kernels.use_kernels`). ``vec`` and ``inv``
+    (fresh arrays of LAPACK) are overwritten by the right and left vectors.
     """
     if not _compiled_finish:
         import numba
@@ -470,32 +480,19 @@ def _finish_compiled(
         _compiled_finish.append(numba.njit(cache=True, nogil=True, error_model="numpy")(_finish_kernel))
     shape = lam.shape[:-1]
     size = lam.shape[-1]
-    flat = (-1, size)
-    lam_f = np.ascontiguousarray(lam.reshape(flat))
+    lam_f = np.ascontiguousarray(lam.reshape(-1, size))
     vec_f = np.ascontiguousarray(vec.reshape(-1, size, size))
     inv_f = np.ascontiguousarray(inv.reshape(-1, size, size))
     lam_o = np.empty_like(lam_f)
-    right = np.empty_like(vec_f)
-    left = np.empty_like(vec_f)
     cond = np.empty(lam_f.shape)
     kappa = np.empty(lam_f.shape[0])
-    _compiled_finish[0](
-        lam_f,
-        vec_f,
-        inv_f,
-        np.ascontiguousarray(order.reshape(flat)),
-        np.ascontiguousarray(np.broadcast_to(w, shape).reshape(-1)),
-        np.ascontiguousarray(m_diag.reshape(-1, size // 2)),
-        lam_o,
-        right,
-        left,
-        cond,
-        kappa,
-    )
+    w_f = np.ascontiguousarray(np.broadcast_to(w, shape).reshape(-1))
+    m_f = np.ascontiguousarray(m_diag.reshape(-1, size // 2))
+    _compiled_finish[0](lam_f, vec_f, inv_f, np.ascontiguousarray(order.reshape(-1, size)), w_f, m_f, lam_o, cond, kappa)
     return (
         lam_o.reshape(lam.shape),
-        right.reshape(vec.shape),
-        left.reshape(vec.shape),
+        vec_f.reshape(vec.shape),
+        inv_f.reshape(vec.shape),
         cond.reshape(lam.shape),
         kappa.reshape(shape),
     )

@@ -106,4 +106,5 @@ def test_bench_prints_before_and_after_figures_of_the_linear_stage(tmp_path):
     assert data["linear_fraction_of_numpy_eig"] == linear / data["numpy_eig_points_per_s"]
     assert data["linear_fraction_of_eig_only"] == linear / data["eig_only_points_per_s"]
     assert data["linear_speedup_over_reference"] == linear / data["linear_reference_points_per_s"]
+    assert data["linear_fraction_of_numpy_eig_cpu"] > 0
     assert data["pencil_fraction"] == 0.0  # Table 1's k_by sweep has no Jordan block

@@ -23,6 +23,8 @@ documentation each figure backs):
   ``linear_fraction_of_numpy_eig`` is ``linear_points_per_s`` over it (issue 12 asks
   for >= 0.8): both are timed alternately in the same loop, so that a machine shared
   with other work slows both alike; ``linear_fraction_of_eig_only`` likewise for ``ggev``.
+  ``linear_fraction_of_numpy_eig_cpu`` is the same ratio in CPU time of this process
+  (:func:`time.process_time`), which other processes on the machine disturb less.
 * ``pencil_fraction`` — the fraction of the sweep's points the default route handed
   over to ``ggev`` (their condition numbers, :data:`calstudy.numerics.eigen.STANDARD_MAX_CONDITION`).
 * ``linear_points_per_s_<N>`` — the end-to-end rate at grid sizes 10², 10³, 10⁴
@@ -56,14 +58,19 @@ from calstudy.physics.models import get_model
 __all__ = ["run_benchmarks"]
 
 
-def _best_rates(works: dict[str, Callable[[], int]], repeats: int) -> dict[str, float]:
-    """As :func:`_best_rate` for several works, run alternately in each repeat (same conditions for all)."""
+def _best_rates(
+    works: dict[str, Callable[[], int]], repeats: int, clock: Callable[[], float] = time.perf_counter
+) -> dict[str, float]:
+    """As :func:`_best_rate` for several works, run alternately in each repeat (same conditions for all).
+
+    ``clock``: wall time by default; :func:`time.process_time` counts this process's CPU time only.
+    """
     best = dict.fromkeys(works, 0.0)
     for _ in range(repeats):
         for key, work in works.items():
-            t0 = time.perf_counter()
+            t0 = clock()
             items = work()
-            best[key] = max(best[key], items / (time.perf_counter() - t0))
+            best[key] = max(best[key], items / max(clock() - t0, 1e-9))
     return best
 
 
@@ -133,6 +140,8 @@ def run_benchmarks(points: int = 2000, quick: bool = False) -> dict[str, float |
     out["numpy_eig_points_per_s"] = rates["numpy"]
     out["linear_fraction_of_eig_only"] = rates["linear"] / rates["ggev"]
     out["linear_fraction_of_numpy_eig"] = rates["linear"] / rates["numpy"]
+    cpu = _best_rates({"linear": end_to_end, "numpy": numpy_recipe}, repeats if quick else 2 * repeats + 1, time.process_time)
+    out["linear_fraction_of_numpy_eig_cpu"] = cpu["linear"] / cpu["numpy"]
     out["linear_reference_points_per_s"] = _best_rate(reference, repeats)
     out["linear_speedup_over_reference"] = rates["linear"] / float(out["linear_reference_points_per_s"])
     out["jacobian_points_per_s"] = _best_rate(lambda: (linearize(model, p), points)[1], repeats)

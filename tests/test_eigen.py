@@ -224,3 +224,37 @@ def test_bad_eigen_method_names_the_key_and_value() -> None:
     model = get_model("single-slip")
     with pytest.raises(ParameterError, match=r"method.*qz"):
         eigenanalysis(linearize(model, model.parameters()), method="qz")
+
+
+def test_full_mass_matrix_takes_the_general_standard_route() -> None:
+    """A non-diagonal M (not in the paper's models; a variant might have one): M is solved for, same results as ggev."""
+    from dataclasses import replace
+
+    model = get_model("two-roller")
+    system = linearize(model, model.parameters(kby=np.array([6e11, 1.2e12])))
+    coupling = np.zeros((4, 4))
+    coupling[0, 2] = coupling[2, 0] = 0.1 * 6447.0  # a mass coupling of the rollers' x
+    full = replace(system, M=system.M + coupling)
+    fast = eigenanalysis(full)
+    assert not np.any(fast.pencil_points)
+    _assert_same_analysis(fast, eigenanalysis(full, method="pencil"), 1e-10)
+
+
+def test_singular_right_vectors_are_handed_over(monkeypatch) -> None:
+    """Where LAPACK finds the right-vector matrix exactly singular, κ' is infinite: that point goes to ggev."""
+    model = get_model("two-roller")
+    system = linearize(model, model.parameters(kby=np.array([6e11, 8.5e11, 1.2e12])))
+    inv = np.linalg.inv
+    calls = []
+
+    def failing_inv(a):
+        calls.append(np.shape(a))
+        if np.ndim(a) > 2 or len(calls) == 3:  # the batch, and the second point on its own
+            raise np.linalg.LinAlgError("Singular matrix")
+        return inv(a)
+
+    monkeypatch.setattr(np.linalg, "inv", failing_inv)
+    got = eigenanalysis(system)
+    monkeypatch.setattr(np.linalg, "inv", inv)
+    np.testing.assert_array_equal(got.pencil_points, [False, True, False])
+    _assert_same_analysis(got, eigenanalysis(system, method="pencil"), 1e-10)

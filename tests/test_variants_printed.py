@@ -414,8 +414,8 @@ def test_printed_eq30_flips_the_one_sided_coupling_only():
     mask[0, 1] = False
     np.testing.assert_allclose(a.stiffness[mask], b.stiffness[mask], rtol=1e-15)
     np.testing.assert_array_equal(a.D, b.D)
-    la = np.sort_complex(variant_eigenanalysis(model, p).eigenvalues)
-    lb = np.sort_complex(variant_eigenanalysis(ref, p).eigenvalues)
+    la = variant_eigenanalysis(model, p).eigenvalues  # both in ordered_eigenvalues' order (real parts ±1e-14 undamped)
+    lb = variant_eigenanalysis(ref, p).eigenvalues
     np.testing.assert_allclose(la, lb, rtol=1e-9)
 
 

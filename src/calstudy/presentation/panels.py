@@ -90,6 +90,11 @@ __all__ = [
 
 #: A growth-rate axis switches to symlog when |σ| spans more than this ratio.
 SYMLOG_SPAN = 1e3
+#: A map of more cells is dense: its colour mesh and hatching are rasterised in vector output, and its
+#: hatched cells are drawn as the fewest rectangles that cover them (one per cell below this).
+DENSE_MAP_CELLS = 10_000
+#: At most this many root-found boundary points are marked on a map (evenly chosen in stored order).
+MAX_BOUNDARY_DOTS = 400
 
 
 # -- what the dataset says ------------------------------------------------------------------------
@@ -595,6 +600,27 @@ def _pad_for_marker(lo: float, hi: float, at: float, fraction: float) -> tuple[f
     return lo, hi
 
 
+def _cell_rectangles(cells: np.ndarray) -> list[tuple[int, int, int, int]]:
+    """Rectangles ``(i0, i1, j0, j1)`` (inclusive index ranges) that together cover exactly the True cells of ``cells``.
+
+    Runs of True along the second index in each row, a run continued over the following rows
+    that have the same run: a region of a dense map is a few rectangles, not one per cell.
+
+    >>> _cell_rectangles(np.array([[1, 1, 0], [1, 1, 0], [0, 1, 1]], bool))
+    [(0, 1, 0, 1), (2, 2, 1, 2)]
+    """
+    done: list[tuple[int, int, int, int]] = []
+    open_: dict[tuple[int, int], int] = {}  # run -> first row of the rectangle it continues
+    for i, row in enumerate(np.asarray(cells, bool)):
+        runs = set(_runs(row))
+        for run in [r for r in open_ if r not in runs]:
+            done.append((open_.pop(run), i - 1, *run))
+        for run in runs:
+            open_.setdefault(run, i)
+    done += [(i0, len(cells) - 1, *run) for run, i0 in open_.items()]
+    return sorted(done)
+
+
 def stability_map_panel(ax: Any, ds: xr.Dataset, *, colorbar: bool = True) -> None:
     """Largest growth rate over the first two sweep axes, with the stability boundary, the valid domain and a colour bar.
 
@@ -608,6 +634,9 @@ def stability_map_panel(ax: Any, ds: xr.Dataset, *, colorbar: bool = True) -> No
     hatched cells (``"invalid"``): a premise fails there (stored ``valid`` = 0). The
     (white-filled) ring is the reference point, kept inside the axes. Without a
     boundary, a note says where the map is stable. The legend says what each mark means.
+    A dense map (more than :data:`DENSE_MAP_CELLS` cells) rasterises its colour mesh and
+    hatching in vector output, hatches its invalid region as the fewest covering rectangles and
+    puts its legend below the axes.
     """
     a0, a1 = sweep_axes(ds)[:2]
     smax = np.asarray(ds["max_growth_rate"].transpose(a0, a1).values, float)
@@ -624,12 +653,15 @@ def stability_map_panel(ax: Any, ds: xr.Dataset, *, colorbar: bool = True) -> No
     linthresh = min(max(linthresh, vmax * 1e-12), vmax)
     norm = mcolors.SymLogNorm(linthresh=linthresh, vmin=-vmax, vmax=vmax, base=10)
     ex, ey = _edges(x, logx), _edges(y, logy)
-    mesh = ax.pcolormesh(ex, ey, smax.T, cmap=style.STABILITY_CMAP, norm=norm, shading="flat", gid="map")
+    dense = smax.size > DENSE_MAP_CELLS
+    mesh = ax.pcolormesh(ex, ey, smax.T, cmap=style.STABILITY_CMAP, norm=norm, shading="flat", gid="map", rasterized=dense)
     handles: list[Any] = []
     mask = valid_mask(ds, [a0, a1])
     if mask is not None and not mask.all():
-        cells = [[(ex[i], ey[j]), (ex[i + 1], ey[j]), (ex[i + 1], ey[j + 1]), (ex[i], ey[j + 1])] for i, j in np.argwhere(~mask)]
-        ax.add_collection(PolyCollection(cells, gid="invalid", **style.INVALID_HATCH), autolim=False)
+        few = np.count_nonzero(~mask) <= DENSE_MAP_CELLS
+        blocks = [(i, i, j, j) for i, j in np.argwhere(~mask)] if few else _cell_rectangles(~mask)
+        cells = [[(ex[a], ey[c]), (ex[b + 1], ey[c]), (ex[b + 1], ey[d + 1]), (ex[a], ey[d + 1])] for a, b, c, d in blocks]
+        ax.add_collection(PolyCollection(cells, gid="invalid", rasterized=dense, **style.INVALID_HATCH), autolim=False)
         names = failing_premises(ds)
         h = style.INVALID_HATCH
         label = "a premise fails" + (f": {', '.join(names)}" if names else "")
@@ -652,7 +684,10 @@ def stability_map_panel(ax: Any, ds: xr.Dataset, *, colorbar: bool = True) -> No
     found = ds.calstudy.boundary_found and b0 in ds and b1 in ds
     if found:
         label = "boundary points (root-finding on grid lines)"
-        (dots,) = ax.plot(ds[b0].values, ds[b1].values, label=label, gid="boundary", **style.BOUNDARY_MARKER)
+        step = max(1, math.ceil(ds.sizes["boundary_point"] / MAX_BOUNDARY_DOTS))  # a dense map's dots would hide the line
+        if step > 1:
+            label = f"boundary points (root-finding on grid lines; 1 in {step} of {ds.sizes['boundary_point']} shown)"
+        (dots,) = ax.plot(ds[b0].values[::step], ds[b1].values[::step], label=label, gid="boundary", **style.BOUNDARY_MARKER)
         handles.append(dots)
     else:
         where = "stable (max σ < 0)" if np.nanmax(smax) < 0 else "unstable (max σ > 0)" if np.nanmin(smax) > 0 else "mixed"
@@ -673,7 +708,9 @@ def stability_map_panel(ax: Any, ds: xr.Dataset, *, colorbar: bool = True) -> No
     )
     if mask is not None and mask.all():
         handles.append(Patch(facecolor="none", edgecolor="none", label="every premise holds in the map"))
-    ax.legend(handles=handles, loc="best", fontsize=style.LEGEND_SIZE, framealpha=style.LEGEND_FRAME_ALPHA)
+    # "best" tests every path of the mesh (10⁶ of a dense map, minutes): a dense map's legend goes below the axes
+    where = {"loc": "upper center", "bbox_to_anchor": (0.5, -0.12)} if dense else {"loc": "best"}
+    ax.legend(handles=handles, fontsize=style.LEGEND_SIZE, framealpha=style.LEGEND_FRAME_ALPHA, **where)
     if logx:
         ax.set_xscale("log")
     if logy:

@@ -7,7 +7,7 @@ against the sweep axis), ``stability_map`` (2-D sweep), ``sweep`` (a further 1-D
 from __future__ import annotations
 
 from calstudy import __version__
-from calstudy.data.netcdf import read_dataset
+from calstudy.data.netcdf import open_dataset
 from calstudy.pipeline.provenance import write_figure
 from calstudy.presentation import figures
 
@@ -31,9 +31,9 @@ def run(*, kind: str, linear: str, png: str, vector: str, side_panel_above_hz: f
     """Draw ``kind`` from the dataset ``linear`` and write ``png`` (150 dpi) and ``vector`` (SVG)."""
     if kind not in KINDS:
         raise ValueError(f"kind = {kind!r} is not allowed: one of {', '.join(KINDS)}")
-    ds = read_dataset(linear)
-    fig = draw(kind, ds, side_panel_above_hz)
-    source = f"{linear} (config_sha256 {ds.attrs.get('config_sha256', '?')})"
+    with open_dataset(linear) as ds:  # a figure reads only the variables it draws (a dense map's dataset is large)
+        fig = draw(kind, ds, side_panel_above_hz)
+        source = f"{linear} (config_sha256 {ds.attrs.get('config_sha256', '?')})"
     write_figure(png, fig, fmt="png", metadata={"Software": f"calstudy {__version__}", "Source": source})
     write_figure(vector, fig, fmt="svg", metadata={"Creator": f"calstudy {__version__}", "Description": source})
     print(f"{png}, {vector}: {kind} from {linear}")

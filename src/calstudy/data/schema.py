@@ -381,9 +381,14 @@ DATASETS: dict[str, dict[str, Variable]] = {
         _v("mode_shape_real", ("point", "mode", "dof"), "1", "mode shape, real part"),
         _v("mode_shape_imag", ("point", "mode", "dof"), "1", "mode shape, imaginary part"),
         _v("premise_margin", ("point", "premise"), "1", _MARGIN + " at the steady state", "margin"),
+        # a stability map's chunk (two axes): modes tracked within each row, shapes at the anchors only
+        _v("mode_valid", ("point", "mode"), "1", _MODE_VALID),
+        _v("anchor_shape_real", ("anchor", "mode", "dof"), "1", _SHAPE_RE + " at an anchor point"),
+        _v("anchor_shape_imag", ("anchor", "mode", "dof"), "1", _SHAPE_IM + " at an anchor point"),
+        _v("anchor", ("anchor",), "1", "flat grid index of an anchor (a row's first point, the reference point)"),
         _PREMISE,
         _v("point", ("point",), "1", "flat grid index"),
-        _v("mode", ("mode",), "1", "eigenvalue index (LAPACK order, Im λ >= 0)"),
+        _v("mode", ("mode",), "1", "eigenvalue index (LAPACK order, Im λ >= 0; a map's chunk: see mode_tracking)"),
         _DOF,
     ),
     "linear": _kind(

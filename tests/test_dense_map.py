@@ -164,3 +164,43 @@ def test_brentq_many_returns_scipy_brentq_bit_for_bit() -> None:
     assert max(calls) == 2 * len(funcs)  # both ends of every bracket in the first batch
     with pytest.raises(ValueError, match="different signs"):
         brentq_many(batch, [3.0], [4.0], [1e-12], 1e-10)
+
+
+def test_a_dense_map_figure_is_rasterised_and_hatches_exactly_the_invalid_cells(both_driving, monkeypatch) -> None:
+    from matplotlib.path import Path
+
+    from calstudy.presentation import figures, panels
+
+    _, _, lin = both_driving
+    monkeypatch.setattr(panels, "DENSE_MAP_CELLS", 10)  # the 9 x 8 map counts as dense
+    monkeypatch.setattr(panels, "MAX_BOUNDARY_DOTS", 5)
+    valid = np.random.default_rng(5).random(lin["valid"].shape) > 0.3
+    ds = lin.assign(valid=(lin["valid"].dims, valid.astype(np.int8), lin["valid"].attrs))
+    ax = figures.stability_map(ds).axes[0]
+    (mesh,) = [c for c in ax.collections if c.get_gid() == "map"]
+    (hatch,) = [c for c in ax.collections if c.get_gid() == "invalid"]
+    assert mesh.get_rasterized() and hatch.get_rasterized()
+    # every cell centre (geometric on the log axis) lies in a hatched rectangle exactly where a premise fails
+    x, y = ds["omega1_scale"].values, ds["d_scale"].values
+    rects = [Path(p.vertices[:4]) for p in hatch.get_paths()]
+    assert len(rects) < np.count_nonzero(~valid)  # merged, not one per cell
+    for i, j in np.ndindex(valid.shape):
+        inside = sum(r.contains_point((x[i], y[j])) for r in rects)
+        assert inside == (0 if valid[i, j] else 1), (i, j)
+    (dots,) = [line for line in ax.lines if line.get_gid() == "boundary"]
+    step = math.ceil(ds.sizes["boundary_point"] / 5)
+    np.testing.assert_array_equal(dots.get_xdata(), ds["boundary_omega1_scale"].values[::step])
+    assert ax.get_legend().get_bbox_to_anchor().y0 < ax.get_window_extent().y0  # below the axes
+
+
+def test_the_dense_map_overlay_is_a_valid_study_of_one_million_points() -> None:
+    from pathlib import Path
+
+    from calstudy.pipeline.config import check_config, load_config
+
+    root = Path(__file__).resolve().parents[1] / "config"
+    config = load_config([root / "config.yaml", root / "ci.yaml", root / "dense_map.yaml"])
+    plan = check_config(config)
+    assert plan.sweeps["dense_map"].points == 1000 * 1000
+    assert plan.chunk_count(config, "dense_map") == 2
+    assert "dense_map" in config["figures"]["stability_maps"]

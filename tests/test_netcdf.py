@@ -6,7 +6,15 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from calstudy.data.netcdf import HDF5_SIGNATURE, DamagedDatasetError, damage, damaged_datasets, read_dataset, write_dataset
+from calstudy.data.netcdf import (
+    HDF5_SIGNATURE,
+    DamagedDatasetError,
+    damage,
+    damaged_datasets,
+    open_dataset,
+    read_dataset,
+    write_dataset,
+)
 
 
 def _table(names: list[str]) -> xr.Dataset:
@@ -63,3 +71,23 @@ def test_damage_reads_the_end_of_file_address_of_every_superblock_version(tmp_pa
         path = tmp_path / f"v{version}_{size}.nc"
         path.write_bytes(head + bytes(size - len(head)))
         assert damage(path) == expected
+
+
+def test_open_dataset_reads_lazily_what_is_used_and_refuses_what_read_dataset_refuses(tmp_path):
+    path = write_dataset(
+        xr.Dataset({"a": (("x", "y"), np.arange(20.0).reshape(4, 5), {"units": "1", "long_name": "a"})}),
+        tmp_path / "a.nc",
+        config_hash="0",
+        history="test",
+    )
+    with open_dataset(path) as ds:
+        assert not ds["a"].variable._in_memory  # nothing read yet
+        np.testing.assert_array_equal(ds["a"].isel(x=slice(1, 3)).values, read_dataset(path)["a"].values[1:3])
+        assert ds.encoding["source"] == str(path)
+        rows = ds["a"].isel(x=0).load()
+    np.testing.assert_array_equal(rows.values, np.arange(5.0))  # what was loaded outlives the file
+    (tmp_path / "cut.nc").write_bytes(path.read_bytes()[:100])
+    with pytest.raises(DamagedDatasetError, match=r"damaged dataset .*cut\.nc"), open_dataset(tmp_path / "cut.nc"):
+        pass
+    with pytest.raises(FileNotFoundError), open_dataset(tmp_path / "none.nc"):
+        pass

@@ -261,8 +261,17 @@ def test_critical_value_where_the_midpoint_eigenvalue_loses_the_bracket() -> Non
             "model": "two-roller",
             "parameters": {"slip1": 0.01},
             "tune": {"key": "omega1", "target": "frequency_ratio", "modes": ["x1", "x2"], "value": 1.0},
-            "axes": [{"name": "d_scale", "keys": ["d1x", "d1y", "d2x", "d2y"], "relative": True,
-                      "spacing": spacing, "start": 0.1, "stop": 10.0, "num": num}],
+            "axes": [
+                {
+                    "name": "d_scale",
+                    "keys": ["d1x", "d1y", "d2x", "d2y"],
+                    "relative": True,
+                    "spacing": spacing,
+                    "start": 0.1,
+                    "stop": 10.0,
+                    "num": num,
+                }
+            ],
         }
         resolved = resolve_sweep_entry(entry, {})
         resolved["parameters"]["omega1"] *= 0.999
@@ -284,3 +293,41 @@ def test_nominal_nip_coupling_is_the_closed_form_one_sided_coupling(slip: float)
     _, _, stiffness = single_slip_matrices(model.parameters(slip=slip))
     assert float(ds["nip_coupling_x_from_y"]) == pytest.approx(abs(stiffness[0, 1]), rel=1e-6)
     assert float(ds["nip_coupling_y_from_x"]) <= 1e-9 * float(ds["nip_coupling_x_from_y"])
+
+
+def test_grid_evaluated_in_blocks_is_the_grid_evaluated_at_once(monkeypatch) -> None:
+    """Blocks of 7 points (so a block ends inside a row): every parameter as spec.parameters_at over the whole mesh."""
+    import calstudy.studies.sweep as sweep
+
+    entry = {
+        "model": "two-roller",
+        "axes": [
+            {"name": "kby_scale", "keys": ["kby"], "relative": True, "start": 0.5, "stop": 2.0, "num": 5},
+            {"name": "mu_value", "keys": ["mu"], "relative": False, "start": 0.1, "stop": 0.4, "num": 4},
+        ],
+    }
+    spec = sweep_spec_from_config("g", entry)
+    monkeypatch.setattr(sweep, "GRID_BLOCK", 7)
+    grid = grid_dataset(spec)
+    p = spec.parameters_at(np.meshgrid(*[a.values for a in spec.axes], indexing="ij"))
+    for s in get_model("two-roller").specs:
+        np.testing.assert_array_equal(grid[s.key].values, np.broadcast_to(np.asarray(p[s.key], float), spec.shape))
+
+
+def test_grid_step_names_the_config_location_of_a_refused_point(tmp_path) -> None:
+    """The grid job checks every point while it evaluates them; a refused one is reported at its config key."""
+    from calstudy.pipeline.provenance import Provenance
+    from calstudy.pipeline.steps import grid as grid_step
+
+    entry = {
+        "model": "two-roller",
+        "axes": [{"name": "h0_value", "keys": ["h0"], "relative": False, "start": 1e-4, "stop": 1.0, "num": 4}],
+    }
+    with pytest.raises(ValueError, match=r"sweeps\.bad\.axes\[0\]\.start/stop: h0 = "):
+        grid_step.run(
+            sweep="bad",
+            settings={"entry": entry, "base": {}},
+            output=str(tmp_path / "g.nc"),
+            provenance=Provenance(config_sha256="", command="test"),
+        )
+    assert not (tmp_path / "g.nc").exists()

@@ -91,7 +91,7 @@ __all__ = [
 #: A growth-rate axis switches to symlog when |σ| spans more than this ratio.
 SYMLOG_SPAN = 1e3
 #: A map of more cells is dense: its colour mesh and hatching are rasterised in vector output, and its
-#: hatched cells are drawn as the fewest rectangles that cover them (one per cell below this).
+#: hatched cells are drawn as a few rectangles that cover them (one per cell below this).
 DENSE_MAP_CELLS = 10_000
 #: At most this many root-found boundary points are marked on a map (evenly chosen in stored order).
 MAX_BOUNDARY_DOTS = 400
@@ -635,8 +635,8 @@ def stability_map_panel(ax: Any, ds: xr.Dataset, *, colorbar: bool = True) -> No
     (white-filled) ring is the reference point, kept inside the axes. Without a
     boundary, a note says where the map is stable. The legend says what each mark means.
     A dense map (more than :data:`DENSE_MAP_CELLS` cells) rasterises its colour mesh and
-    hatching in vector output, hatches its invalid region as the fewest covering rectangles and
-    puts its legend below the axes.
+    hatching in vector output, hatches its invalid region as a few covering rectangles
+    (:func:`_cell_rectangles`) and puts its legend below the axes.
     """
     a0, a1 = sweep_axes(ds)[:2]
     smax = np.asarray(ds["max_growth_rate"].transpose(a0, a1).values, float)

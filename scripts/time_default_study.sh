@@ -32,7 +32,7 @@ fi
 if [[ $# -gt 0 && $1 == "--" ]]; then
     shift
 fi
-venv_bin="$repo/.venv/bin"
+venv_bin=${VENV_BIN:-"$repo/.venv/bin"}  # VENV_BIN: the environment's bin folder, if not this repository's .venv
 [[ -x "$venv_bin/snakemake" ]] || { echo "no snakemake in $venv_bin: install the environment first (README)" >&2; exit 2; }
 
 work=$(mktemp -d "${TMPDIR:-/tmp}/calstudy-timing.XXXXXX")

@@ -93,7 +93,7 @@ BLOCK = 2048
 #: Grid points evaluated at once by :func:`grid_dataset` (bounds the memory of the check of every point).
 GRID_BLOCK = 2**16
 #: Grid points of a stability map whose mode shapes a chunk holds at once (rows tracked together).
-ROW_BLOCK_POINTS = 2**17
+ROW_BLOCK_POINTS = 2**18
 #: Modes up to which the row tracking tries every assignment at once (n! of them) instead of one
 #: :func:`scipy.optimize.linear_sum_assignment` per step.
 ALL_ASSIGNMENTS_MAX_MODES = 6
@@ -488,22 +488,26 @@ def track_rows(eigenvalues: np.ndarray, shapes: np.ndarray, weight: float = SHAP
             perm[r] = track_modes(eigenvalues[r], shapes[r], weight)
         return perm
     assignments = np.array(list(itertools.permutations(range(n))), dtype=int)  # (P, n)
-    perm = np.empty((rows, steps, n), dtype=int)
-    perm[:, 0] = np.arange(n)
+    picks = np.zeros((n * n, len(assignments)))  # picks[i n + j, p] = 1 where assignment p maps mode i to column j
+    picks[np.arange(n)[None, :] * n + assignments, np.arange(len(assignments))[:, None]] = 1.0
+    lam = np.ascontiguousarray(np.swapaxes(eigenvalues, 0, 1))  # (steps, rows, n): each step contiguous
+    vec = np.ascontiguousarray(np.swapaxes(shapes, 0, 1))
+    perm = np.empty((steps, rows, n), dtype=int)
+    perm[0] = np.arange(n)
     for k in range(1, steps):
-        prev = np.take_along_axis(eigenvalues[:, k - 1], perm[:, k - 1], axis=-1)
-        pred = prev if k < 2 else 2.0 * prev - np.take_along_axis(eigenvalues[:, k - 2], perm[:, k - 2], axis=-1)
+        prev = np.take_along_axis(lam[k - 1], perm[k - 1], axis=-1)
+        pred = prev if k < 2 else 2.0 * prev - np.take_along_axis(lam[k - 2], perm[k - 2], axis=-1)
         gap = _nearest_gaps(prev)
-        cur = eigenvalues[:, k]
+        cur = lam[k]
         dist = (np.abs(pred[:, :, None] - cur[:, None, :]) / gap[:, :, None]) ** 2
-        a = np.take_along_axis(shapes[:, k - 1], perm[:, k - 1][:, None, :], axis=-1)
-        b = shapes[:, k]
+        a = np.take_along_axis(vec[k - 1], perm[k - 1][:, None, :], axis=-1)
+        b = vec[k]
         num = np.abs(np.conj(a).swapaxes(-1, -2) @ b) ** 2
         den = np.sum(np.abs(a) ** 2, axis=-2)[:, :, None] * np.sum(np.abs(b) ** 2, axis=-2)[:, None, :]
         cost = dist + weight * (1.0 - num / np.where(den > 0, den, 1.0))
-        total = cost[:, np.arange(n)[None, :], assignments].sum(axis=-1)  # (rows, P)
-        perm[:, k] = assignments[np.argmin(total, axis=-1)]
-    return perm
+        total = cost.reshape(rows, n * n) @ picks  # (rows, P): the cost of every assignment
+        perm[k] = assignments[np.argmin(total, axis=-1)]
+    return np.ascontiguousarray(np.swapaxes(perm, 0, 1))
 
 
 def mode_label(frequency_hz: float, shape: np.ndarray, dofs: Sequence[str]) -> str:

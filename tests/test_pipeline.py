@@ -353,8 +353,12 @@ def test_logs_report_progress_and_no_empty_shell_commands(ci_study):
     progress = re.compile(r": (\d+)/(\d+) (runs fitted|amplitude runs analysed), [\d.]+ s elapsed, ~[\d.]+ s left$")
     config = expected_config()
     logs_root = ci_study.root / "logs"
-    # the verification fits in its batch jobs (logs/verify/<model>/batch<i>.log), the amplitude study in one job per case
-    verify_logs = [sorted((logs_root / "verify" / name).glob("batch*.log")) for name in config["verification"]["models"]]
+    # the verification fits in its batch jobs (logs/verify/<model>/batch<i>.log) or, one batch without
+    # refinement, in its one job (logs/verify/<model>.log); the amplitude study in one job per case
+    verify_logs = [
+        sorted((logs_root / "verify" / name).glob("batch*.log")) or [logs_root / "verify" / f"{name}.log"]
+        for name in config["verification"]["models"]
+    ]
     beyond_logs = [[logs_root / "beyond" / f"{name}.log"] for name in config["beyond"]["cases"]]
     for per_name in (verify_logs, beyond_logs):
         logs = [path for paths in per_name for path in paths]

@@ -43,7 +43,11 @@ def verify_settings(wildcards) -> str:
 
 
 def verify_batch_tables(wildcards) -> list[str]:
-    return [f"results/verification/{wildcards.model}/batch{i}.nc" for i in range(VERIFY_BATCHES[wildcards.model])]
+    """The batch tables of a model; none when one batch and no refinement: the merge job then does it all (step run)."""
+    count = VERIFY_BATCHES[wildcards.model]
+    if count == 1 and VERIFY_ROUNDS == 0:
+        return []
+    return [f"results/verification/{wildcards.model}/batch{i}.nc" for i in range(count)]
 
 
 def verify_round_folders(model: str, rounds: range) -> list[str]:

@@ -11,13 +11,22 @@ settings = json.loads(sm.params.settings)
 folders = list(sm.input.rounds)
 slots = len(verify.SLOTS)
 with logged(sm.log[0]):
-    verify.merge(
-        model=sm.wildcards.model,
-        **settings,
-        tables=list(sm.input.tables),
-        parts=list(sm.input.parts),
-        rounds=[folders[i : i + slots] for i in range(0, len(folders), slots)],
-        output=sm.output.table,
-        trajectories=sm.output.trajectories,
-        provenance=Provenance.from_snakemake(sm, "verify", args),
-    )
+    if not sm.input.tables:  # one batch, no refinement: the whole verification in this job
+        verify.run(
+            model=sm.wildcards.model,
+            **settings,
+            output=sm.output.table,
+            trajectories=sm.output.trajectories,
+            provenance=Provenance.from_snakemake(sm, "verify", args),
+        )
+    else:
+        verify.merge(
+            model=sm.wildcards.model,
+            **settings,
+            tables=list(sm.input.tables),
+            parts=list(sm.input.parts),
+            rounds=[folders[i : i + slots] for i in range(0, len(folders), slots)],
+            output=sm.output.table,
+            trajectories=sm.output.trajectories,
+            provenance=Provenance.from_snakemake(sm, "verify", args),
+        )

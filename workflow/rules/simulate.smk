@@ -16,12 +16,14 @@ localrules:
     nonlinear_summaries,
 
 
-# The verification of a model runs as several jobs (calstudy.pipeline.steps.verify): batches of
-# cases (VERIFY_BATCH_CASES each, contiguous), then per refinement round two slot jobs (the
-# reference and half-amplitude runs, and the half-step runs, of every row still short of its
-# uncertainty target: the same length, so both cores finish together; nothing to refine, an empty
-# folder), then the merge into the model's table and trajectory folder. Every job builds the same
-# plan and the runs of a batch do not interact: the split changes no number (scripts/compare_results.py).
+# The verification of a model of more than VERIFY_BATCH_CASES cases runs as several jobs
+# (calstudy.pipeline.steps.verify): batches of cases (contiguous), then per refinement round two
+# slot jobs (the reference and half-amplitude runs, and the half-step runs, of every row still short
+# of its uncertainty target: the same length, so both cores finish together; nothing to refine, an
+# empty folder), then the merge into the model's table and trajectory folder. A model of one batch
+# is one job (its rows are all there: it refines them itself; three jobs would cost more than they
+# save). Every job builds the same plan and the runs of a batch do not interact: the split changes
+# no number (scripts/compare_results.py).
 # `calstudy run verify` does the same work in one process.
 
 #: Cases per batch job; the same as calstudy.pipeline.steps.verify.BATCH_CASES (tests/test_pipeline.py).
@@ -43,11 +45,9 @@ def verify_settings(wildcards) -> str:
 
 
 def verify_batch_tables(wildcards) -> list[str]:
-    """The batch tables of a model; none when one batch and no refinement: the merge job then does it all (step run)."""
+    """The batch tables of a model; none for a model of one batch: its `verify` job does it all (refinement included)."""
     count = VERIFY_BATCHES[wildcards.model]
-    if count == 1 and VERIFY_ROUNDS == 0:
-        return []
-    return [f"results/verification/{wildcards.model}/batch{i}.nc" for i in range(count)]
+    return [] if count == 1 else [f"results/verification/{wildcards.model}/batch{i}.nc" for i in range(count)]
 
 
 def verify_round_folders(model: str, rounds: range) -> list[str]:
@@ -102,7 +102,9 @@ rule verify:
         code=step_sources("verify"),
         tables=verify_batch_tables,
         parts=lambda wildcards: [p[: -len(".nc")] for p in verify_batch_tables(wildcards)],
-        rounds=lambda wildcards: verify_round_folders(wildcards.model, range(1, VERIFY_ROUNDS + 1)),
+        rounds=lambda wildcards: (
+            verify_round_folders(wildcards.model, range(1, VERIFY_ROUNDS + 1)) if VERIFY_BATCHES[wildcards.model] > 1 else []
+        ),
     output:
         table="results/verification/{model}.nc",
         trajectories=directory("results/trajectories/{model}"),

@@ -11,7 +11,7 @@ settings = json.loads(sm.params.settings)
 folders = list(sm.input.rounds)
 slots = len(verify.SLOTS)
 with logged(sm.log[0]):
-    if not sm.input.tables:  # one batch, no refinement: the whole verification in this job
+    if not sm.input.tables:  # a model of one batch: the whole verification (refinement included) in this job
         verify.run(
             model=sm.wildcards.model,
             **settings,

@@ -107,3 +107,19 @@ def test_what_a_row_misses():
 @pytest.mark.parametrize("limit", [100.0, 150.0])
 def test_the_figure_caption(limit):
     assert f"modes above {limit:g} Hz at Table 1 are left out, as in the paper" in text.figure_caption(limit)
+
+
+def test_a_faster_instability_elsewhere_is_named():
+    """The conclusion names a least stable mode that is not the candidate and grows faster; none otherwise."""
+    row = {
+        "least_stable_growth_rate": 293.0,
+        "candidate_growth_rate": 0.0087,
+        "least_stable_frequency": 164.6,
+        "candidate_frequency": 27.42,
+    }
+    assert text.elsewhere(row) == (
+        " Its least stable mode at Table 1 is another one, though: 164.6 Hz with σ = 293 1/s, "
+        "an instability the paper does not report."
+    )
+    assert text.elsewhere({**row, "least_stable_frequency": 27.42, "least_stable_growth_rate": 0.0087}) == ""
+    assert text.elsewhere({**row, "least_stable_growth_rate": -0.01, "candidate_growth_rate": -0.02}) == ""

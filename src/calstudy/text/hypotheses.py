@@ -14,6 +14,7 @@ import json
 from collections.abc import Mapping
 from typing import Any
 
+import numpy as np
 import xarray as xr
 
 from calstudy.physics.variants import VARIANTS
@@ -192,6 +193,15 @@ def chosen(ds: xr.Dataset) -> str:
     return str(ds.attrs.get("best") or ds.attrs.get("closest") or "")
 
 
+def elsewhere(row: Mapping[str, Any]) -> str:
+    """A sentence when the least stable mode is not the candidate and grows faster than it ("" otherwise)."""
+    ls, cand = float(row["least_stable_growth_rate"]), float(row["candidate_growth_rate"])
+    f_ls, f_c = float(row["least_stable_frequency"]), float(row["candidate_frequency"])
+    if not (np.isfinite(ls) and ls > 0.0 and ls > cand) or np.isclose(f_ls, f_c, rtol=1e-9, atol=0.0):
+        return ""
+    return " " + render("hypotheses.elsewhere", frequency=g(f_ls, ".4g"), sigma=g(ls, ".4g")).lstrip()
+
+
 def conclusion(ds: xr.Dataset) -> str:
     """The one-paragraph conclusion: the best combination and its printed line, or the closest and what it misses."""
     rows = {str(r["combination"]): r for r in hypothesis_rows(ds)}
@@ -209,6 +219,7 @@ def conclusion(ds: xr.Dataset) -> str:
             frequency_change=pct(r["damping_frequency_change"]),
             printed=printed_line(name),
             validity=_validity(r),
+            elsewhere=elsewhere(r),
         )
     return render(
         "hypotheses.none",
@@ -219,6 +230,7 @@ def conclusion(ds: xr.Dataset) -> str:
         sigma=g(r["candidate_growth_rate"], ".4g"),
         validity=_validity(r),
         missed=missed(r, criteria),
+        elsewhere=elsewhere(r),
         figure=render("hypotheses.figure_faithful" if name == FAITHFUL else "hypotheses.figure_note"),
     )
 

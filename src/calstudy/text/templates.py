@@ -738,13 +738,17 @@ TEMPLATES: dict[str, str] = {
     "hypotheses.best": (
         "**Conclusion.** `{combination}` reproduces the paper's three signatures: its mode at {frequency} Hz grows "
         "at σ = {sigma} 1/s at Table 1, its growth rate falls along the damping sweep while its frequency moves by "
-        "{frequency_change}, and it rises with k_by. It corresponds to {printed}. Table 1 lies {validity} for it. "
+        "{frequency_change}, and it rises with k_by. It corresponds to {printed}. Table 1 lies {validity} for it.{elsewhere} "
         "The figure below draws Figures 6-8 for it beside the faithful model."
     ),
     "hypotheses.none": (
         "**Conclusion.** No combination passes S1, S2 and S3. The closest under the ranking fixed in config "
         "({ranking}) is `{combination}` ({printed}): its candidate mode at {frequency} Hz has σ = {sigma} 1/s "
-        "at Table 1, and Table 1 lies {validity}. It misses {missed}.{figure}"
+        "at Table 1, and Table 1 lies {validity}. It misses {missed}.{elsewhere}{figure}"
+    ),
+    "hypotheses.elsewhere": (
+        " Its least stable mode at Table 1 is another one, though: {frequency} Hz with σ = {sigma} 1/s, "
+        "an instability the paper does not report."
     ),
     "hypotheses.figure_note": " The figure below draws Figures 6-8 for it beside the faithful model.",
     "hypotheses.figure_faithful": " The figure below draws Figures 6-8 of the faithful model from the same data.",

@@ -49,7 +49,6 @@ True
 from __future__ import annotations
 
 import logging
-import math
 import time
 from collections.abc import Callable
 
@@ -163,6 +162,11 @@ class EquationsOfMotion:
         self.damping = np.diagonal(model.bearing_damping(p), axis1=-2, axis2=-1).copy()
         self.evaluations = 0
         self.states = 0
+        # the faithful models' whole right-hand side in one compiled call (equal to the numpy route below
+        # to 1e-12, tests/test_kernels.py); None: a variant, a subclass, or CALSTUDY_KERNELS=0
+        from calstudy.physics.kernels import first_order_kernel
+
+        self._compiled = first_order_kernel(model, p, self.prestress, self.stiffness, self.damping, self.mass)
 
     def forces(self, q: np.ndarray, qdot: np.ndarray) -> np.ndarray:
         """``F_0 + Q(q, q̇) - D_b q̇ - K_b q`` (N), dofs last."""
@@ -170,9 +174,11 @@ class EquationsOfMotion:
 
     def __call__(self, z: np.ndarray) -> np.ndarray:
         """``ż`` for states ``z`` of shape ``(..., 2n)`` (batch axes first, matching ``p``)."""
-        q, qdot = z[..., : self.n], z[..., self.n :]
         self.evaluations += 1
-        self.states += math.prod(z.shape[:-1])
+        self.states += z.size // z.shape[-1]
+        if self._compiled is not None and z.ndim == 2:
+            return self._compiled(z)
+        q, qdot = z[..., : self.n], z[..., self.n :]
         return np.concatenate([qdot, self.forces(q, qdot) / self.mass], axis=-1)
 
 

@@ -19,6 +19,7 @@ stop before any job starts and Snakemake deletes nothing.
 from __future__ import annotations
 
 import contextlib
+import functools
 import hashlib
 import json
 import os
@@ -49,18 +50,24 @@ __all__ = [
     "write_dataset",
 ]
 
-PACKAGES = ("numpy", "scipy", "xarray", "netCDF4", "matplotlib", "rerun-sdk", "snakemake")
+PACKAGES = ("numpy", "scipy", "numba", "xarray", "netCDF4", "matplotlib", "rerun-sdk", "snakemake")
 
 
 def package_versions() -> dict[str, str]:
-    """Versions of the packages behind a result."""
+    """Versions of the packages behind a result (a fresh copy: the lookup is done once per process)."""
+    return dict(_package_versions())
+
+
+@functools.cache
+def _package_versions() -> tuple[tuple[str, str], ...]:
+    # importlib.metadata scans the environment on every call (~20 ms): a job writing many datasets paid it each time
     out = {"python": sys.version.split()[0]}
     for name in PACKAGES:
         try:
             out[name] = version(name)
         except PackageNotFoundError:
             out[name] = "not installed"
-    return out
+    return tuple(out.items())
 
 
 def config_sha256(config: Mapping[str, Any]) -> str:

@@ -504,8 +504,12 @@ def test_every_recording_verifies_and_one_matches_its_trajectory(run):
             values = batch.column("Scalars:scalars").to_pylist()
             q.update(zip(times, values, strict=True))
     t_ns = np.round(traj["time"].values * 1e9).astype(np.int64)
-    got = np.array([q[t] for t in t_ns])
-    np.testing.assert_array_equal(got, traj["q"].transpose("time", "dof").values)
+    # the recording holds a subset of the samples (every one for a short run; each display bin's extremes
+    # for a long one: calstudy.presentation.recording), each one's values bit for bit, both ends included
+    ts = sorted(q)
+    index = np.searchsorted(t_ns, ts)
+    assert np.array_equal(t_ns[index], ts) and index[0] == 0 and index[-1] == len(t_ns) - 1
+    np.testing.assert_array_equal(np.array([q[t] for t in ts]), traj["q"].transpose("time", "dof").values[index])
 
 
 def test_report_has_the_nonlinear_sections(run, report):

@@ -9,7 +9,7 @@ from calstudy.physics.variants import UNSUPPORTED_PAIRS, VARIANTS, canonical, co
 
 
 def test_unknown_and_repeated_variants_are_refused_by_name() -> None:
-    with pytest.raises(ParameterError, match="variant.*no-such"):
+    with pytest.raises(ParameterError, match=r"variant.*no-such"):
         canonical(["no-such"])
     with pytest.raises(ParameterError, match="printed-eq13"):
         canonical(["printed-eq13", "printed-eq13"])

@@ -193,6 +193,9 @@ def chosen(ds: xr.Dataset) -> str:
     return str(ds.attrs.get("best") or ds.attrs.get("closest") or "")
 
 
+_CONCLUSION = "**Conclusion.**"
+
+
 def elsewhere(row: Mapping[str, Any]) -> str:
     """A sentence when the least stable mode is not the candidate and grows faster than it ("" otherwise)."""
     ls, cand = float(row["least_stable_growth_rate"]), float(row["candidate_growth_rate"])
@@ -233,6 +236,20 @@ def conclusion(ds: xr.Dataset) -> str:
         elsewhere=elsewhere(r),
         figure=render("hypotheses.figure_faithful" if name == FAITHFUL else "hypotheses.figure_note"),
     )
+
+
+def summary_pointer(section_md: str) -> str:
+    """The report summary's paragraph on the hypothesis table: its conclusion, pointing to the section ("" if none).
+
+    ``section_md`` is the section as :func:`hypotheses_summary` wrote it; its conclusion paragraph
+    is taken as it stands (one sentence source) and introduced.
+    """
+    paragraph = next((line for line in section_md.splitlines() if line.startswith(_CONCLUSION)), "")
+    if not paragraph:
+        return ""
+    for note in ("hypotheses.figure_note", "hypotheses.figure_faithful"):  # the figure is in the section, not here
+        paragraph = paragraph.replace(render(note), "")
+    return render("hypotheses.summary_pointer", conclusion=paragraph[len(_CONCLUSION) :].strip())
 
 
 def counts(ds: xr.Dataset) -> str:

@@ -746,6 +746,10 @@ TEMPLATES: dict[str, str] = {
         "({ranking}) is `{combination}` ({printed}): its candidate mode at {frequency} Hz has σ = {sigma} 1/s "
         "at Table 1, and Table 1 lies {validity}. It misses {missed}.{elsewhere}{figure}"
     ),
+    "hypotheses.summary_pointer": (
+        "The printed equations taken as printed and the modelling choices the paper leaves open, each alone and "
+        "in pairs (section *What reproduces the paper's Figures 6-8*): {conclusion}"
+    ),
     "hypotheses.elsewhere": (
         " Its least stable mode at Table 1 is another one, though: {frequency} Hz with σ = {sigma} 1/s, "
         "an instability the paper does not report."

@@ -29,6 +29,7 @@ from calstudy.presentation.report import (
     crossings_html,
     errata_section,
     extra_section,
+    markdown_inline,
     nominal_section,
     paper_figure,
     premise_margins,
@@ -229,10 +230,14 @@ def run(
     snakemake_cmd = shlex.join(["snakemake", "reports", "-j2", *configfile_args])
     rows = [_dataset_row(p) for p in [*nominal, *grids, *linear]]
     claims_nominal = nominals[claims_cfg["nominal_model"]]
+    hypotheses_md = Path(extras["hypotheses"]).read_text() if "hypotheses" in extras else ""
+    pointer = hypotheses_text.summary_pointer(hypotheses_md)
     sections = [
         summary_section(
             claims,
-            text=validity_html(nominals, lin) + crossings_html(lin, descriptions),
+            text=(f"<p>{markdown_inline(pointer)}</p>" if pointer else "")
+            + validity_html(nominals, lin)
+            + crossings_html(lin, descriptions),
             margins=premise_margins(claims_nominal),
             coupling=nip_coupling(claims_nominal),
         ),

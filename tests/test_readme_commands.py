@@ -1,12 +1,16 @@
 """Every command the README shows, run as shown (issue 11): read from its code blocks, not copied here.
 
-* ``calstudy …`` lines run for real (pipes included; ``calstudy bench`` with ``--quick``);
+* ``calstudy …`` lines run for real in a scratch folder (pipes included; ``calstudy bench`` with
+  ``--quick``; a ``--rrd FILE`` is written there; ``--connect`` streams to a headless Rerun server
+  started for it);
+* the benchmark scripts (``python scripts/….py``, ``bash scripts/….sh``): they exist, a Python one
+  answers ``--help``, a shell one parses (``bash -n``) — they run for minutes and print timings;
 * ``snakemake …`` lines run as dry runs (``-n`` added) in a copy of the repository, with the README's
   ``my.yaml`` block written there under the file name its first comment gives (also as the cluster
   command's ``my-large-study.yaml``); after the ci study, without ``-n`` they have nothing to do;
 * the Python block runs, and ``print(eig.table())`` prints a table;
-* the recording commands: the file exists after the ci study, ``rerun --web-viewer`` serves it
-  (the native viewer needs a display and is not started);
+* the recording commands: the file exists after the ci study, ``rerun --web-viewer`` serves it,
+  ``rerun --serve-web`` serves a page (the native viewer needs a display and is not started);
 * the install lines: the files and extras they name exist; ``pytest`` is this suite.
 
 A command of a kind not listed here fails the test, so a new README command gets a check.
@@ -91,6 +95,8 @@ def _kind(command: str) -> str:
         return "pytest"
     if head in ("snakemake", "calstudy", "rerun"):
         return head
+    if head in ("python3", "python", "bash") and len(words) > 1 and words[1].startswith("scripts/"):
+        return "script"
     return "unknown"
 
 
@@ -103,7 +109,7 @@ def _in_venv(command: str) -> str:
 def test_the_readme_shows_commands_of_every_kind():
     kinds = [_kind(c) for c in COMMANDS]
     assert [c for c, k in zip(COMMANDS, kinds, strict=True) if k == "unknown"] == []
-    assert {"install", "pytest", "snakemake", "calstudy", "rerun"} <= set(kinds)
+    assert {"install", "pytest", "snakemake", "calstudy", "rerun", "script"} <= set(kinds)
     assert "my.yaml" in YAML_FILES
 
 
@@ -117,14 +123,70 @@ def test_install_lines_name_files_that_exist(command):
     assert set(extras) <= set(optional), extras
 
 
+def _headless_server(port: int, save: Path) -> subprocess.Popen:
+    """A Rerun server without a viewer that saves what it receives (stands in for ``rerun --serve-web``)."""
+    server = subprocess.Popen(
+        [str(BIN / "rerun"), "--port", str(port), "--save", str(save)],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        env=ENV,
+        start_new_session=True,  # `rerun` is a wrapper that starts the server binary: stop its whole group
+    )
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline:
+        with socket.socket() as sock:
+            if sock.connect_ex(("127.0.0.1", port)) == 0:
+                return server
+        time.sleep(0.2)
+    _stop(server)
+    raise AssertionError("the headless Rerun server did not start")
+
+
+def _stop(proc: subprocess.Popen) -> None:
+    os.killpg(proc.pid, signal.SIGTERM)
+    try:
+        proc.wait(timeout=30)
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait()
+
+
 @pytest.mark.parametrize("command", [c for c in COMMANDS if _kind(c) == "calstudy"])
-def test_calstudy_commands_run(command):
-    if shlex.split(command)[1] == "bench":
+def test_calstudy_commands_run(command, tmp_path):
+    words = shlex.split(command)
+    if words[1] == "bench":
         command += " --quick"
-    proc = subprocess.run(_in_venv(command), shell=True, cwd=REPO, capture_output=True, text=True, env=ENV, timeout=600)
+    server = None
+    if "--connect" in words:
+        assert words[-1] == "--connect", "the test appends the server's URL to a trailing --connect"
+        port = _free_port()
+        server = _headless_server(port, tmp_path / "received.rrd")
+        command += f" rerun+http://127.0.0.1:{port}/proxy"
+    try:
+        proc = subprocess.run(_in_venv(command), shell=True, cwd=tmp_path, capture_output=True, text=True, env=ENV, timeout=600)
+    finally:
+        if server is not None:
+            _stop(server)
     assert proc.returncode == 0, proc.stderr[-3000:]
-    assert proc.stdout.strip()
+    assert proc.stdout.strip() or "--rrd" in words or server is not None
     assert "Traceback" not in proc.stderr
+    if "--rrd" in words:
+        recording = tmp_path / words[words.index("--rrd") + 1]
+        verify = subprocess.run([str(BIN / "rerun"), "rrd", "verify", str(recording)], capture_output=True, text=True, env=ENV)
+        assert verify.returncode == 0, verify.stderr[-2000:]
+
+
+@pytest.mark.parametrize("command", [c for c in COMMANDS if _kind(c) == "script"])
+def test_benchmark_scripts_exist_and_parse(command):
+    words = shlex.split(command)
+    script = REPO / words[1]
+    assert script.is_file(), script
+    if words[0].removeprefix(".venv/bin/") == "bash":
+        proc = subprocess.run(["bash", "-n", str(script)], capture_output=True, text=True)
+    else:
+        proc = subprocess.run([sys.executable, str(script), "--help"], capture_output=True, text=True, env=ENV, timeout=120)
+        assert "usage" in proc.stdout.lower(), proc.stdout[-2000:]
+    assert proc.returncode == 0, proc.stderr[-2000:]
 
 
 def test_python_example_prints_a_table():
@@ -191,13 +253,14 @@ def _free_port() -> int:
 @pytest.mark.slow
 @pytest.mark.parametrize("command", [c for c in COMMANDS if _kind(c) == "rerun"])
 def test_recording_commands(command, ci_study):
-    words = shlex.split(command)
+    words = [w for w in shlex.split(command) if w != "&"]  # a viewer started in the background
     files = [w for w in words if w.endswith(".rrd")]
-    assert files and all((ci_study.root / f).is_file() for f in files), files
-    if "--web-viewer" not in words:
+    if "--serve-web" not in words:
+        assert files and all((ci_study.root / f).is_file() for f in files), files
+    if "--web-viewer" not in words and "--serve-web" not in words:
         return  # the native viewer needs a display
     web, grpc = _free_port(), _free_port()
-    cmd = [*shlex.split(_in_venv(command)), "--web-viewer-port", str(web), "--port", str(grpc)]
+    cmd = [*shlex.split(_in_venv(shlex.join(words))), "--web-viewer-port", str(web), "--port", str(grpc)]
     proc = subprocess.Popen(cmd, cwd=ci_study.root, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=ENV)
     try:
         deadline, status = time.monotonic() + 60, None

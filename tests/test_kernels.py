@@ -373,3 +373,19 @@ def test_read_only_and_strided_states_take_the_kernel_and_match_numpy() -> None:
     for a, b in ((frozen, frozen_dot), (strided, qdot)):
         got = model.nip_forces(p, a, b)
         assert np.allclose(got, expected, rtol=0.0, atol=1e-12 * np.max(np.abs(expected)))
+
+
+def test_a_subclass_that_adds_forces_is_not_bypassed_by_the_compiled_right_hand_side() -> None:
+    """EquationsOfMotion uses the fused kernel only where its own ``forces`` is the one evaluated."""
+
+    class Extra(EquationsOfMotion):
+        def forces(self, q, qdot):
+            return super().forces(q, qdot) - 1e3 * qdot
+
+    model = get_model("single-slip")
+    p = model.parameters()
+    z = np.zeros((1, 4))
+    z[0, 2] = 1e-3  # a velocity: the extra damping force shows
+    plain, extra = EquationsOfMotion(model, p), Extra(model, p)
+    assert plain._compiled is not None and extra._compiled is None
+    assert extra(z)[0, 2] == pytest.approx(plain(z)[0, 2] - 1e3 * 1e-3 / p.m, rel=1e-9)

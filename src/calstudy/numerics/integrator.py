@@ -166,7 +166,11 @@ class EquationsOfMotion:
         # to 1e-12, tests/test_kernels.py); None: a variant, a subclass, or CALSTUDY_KERNELS=0
         from calstudy.physics.kernels import first_order_kernel
 
-        self._compiled = first_order_kernel(model, p, self.prestress, self.stiffness, self.damping, self.mass)
+        self._compiled = (
+            first_order_kernel(model, p, self.prestress, self.stiffness, self.damping, self.mass)
+            if type(self).forces is EquationsOfMotion.forces  # a subclass that adds forces keeps its own
+            else None
+        )
 
     def forces(self, q: np.ndarray, qdot: np.ndarray) -> np.ndarray:
         """``F_0 + Q(q, q̇) - D_b q̇ - K_b q`` (N), dofs last."""

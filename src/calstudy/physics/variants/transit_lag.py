@@ -26,7 +26,7 @@ Examples
 >>> model = variant_model("two-roller", ["transit-lag"])
 >>> p = model.parameters()
 >>> round(float(model.delay(p)) * 1e3, 3)      # ms: s_hat/v at Table 1
-0.54
+0.542
 >>> float(model.delay(model.parameters(lag_factor=0.0)))
 0.0
 """

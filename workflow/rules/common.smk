@@ -19,7 +19,8 @@ from calstudy.physics.models import MODELS
 from calstudy.pipeline import settings
 from calstudy.pipeline.config import ConfigError, check_config, read_yaml
 from calstudy.pipeline.provenance import CONFIGFILES_ENV
-from calstudy.pipeline.sources import display_path, step_sources
+from calstudy.physics.variants import variant_module
+from calstudy.pipeline.sources import display_path, module_sources, step_sources
 
 #: The repository (where docs/, workflow/ and config/ live), whatever the working directory.
 REPO = os.path.normpath(os.path.join(workflow.current_basedir.get_path_or_uri(secret_free=True), "..", ".."))
@@ -97,3 +98,35 @@ def report_inputs(wildcards) -> dict:
     }
     inputs.update(REPORT_EXTRA_INPUTS)
     return inputs
+
+
+# -- input functions of the later stages (Snakemake's lint wants rules and functions apart) ----------
+# Verification (simulate.smk): VERIFY_BATCHES, VERIFY_SLOTS and PLAN are defined there and read when
+# the DAG is built.
+
+
+def verify_settings(wildcards) -> str:
+    return settings.as_json(settings.verify(config, PLAN.verification_cases[wildcards.model]))
+
+
+def verify_batch_tables(wildcards) -> list[str]:
+    """The batch tables of a model; none for a model of one batch: its `verify` job does it all (refinement included)."""
+    count = VERIFY_BATCHES[wildcards.model]
+    return [] if count == 1 else [f"results/verification/{wildcards.model}/batch{i}.nc" for i in range(count)]
+
+
+def verify_round_folders(model: str, rounds: range) -> list[str]:
+    """The slot folders of refinement ``rounds`` (round by round, slot by slot)."""
+    return [f"results/verification/{model}/round{r}_slot{s}" for r in rounds for s in range(VERIFY_SLOTS)]
+
+
+# Hypotheses (hypotheses.smk): the variant modules a combination applies are part of its inputs.
+
+
+def hypothesis_sources(wildcards) -> list[str]:
+    """The step's import closure and the sources of the variant modules the combination applies."""
+    names = [] if wildcards.combination == "faithful" else wildcards.combination.split("+")
+    files = set(step_sources("hypotheses"))
+    for name in names:
+        files.update(display_path(p) for p in module_sources(variant_module(name)))
+    return sorted(files)

@@ -8,23 +8,11 @@
 
 import re
 
-from calstudy.physics.variants import variant_module
-from calstudy.pipeline.sources import module_sources
-
 HYPOTHESES = settings.hypothesis_combinations(config)
 
 
 wildcard_constraints:
     combination="|".join(re.escape(c) for c in HYPOTHESES) or "(?!)",
-
-
-def hypothesis_sources(wildcards) -> list[str]:
-    """The step's import closure and the sources of the variant modules the combination applies."""
-    names = [] if wildcards.combination == "faithful" else wildcards.combination.split("+")
-    files = set(step_sources("hypotheses"))
-    for name in names:
-        files.update(display_path(p) for p in module_sources(variant_module(name)))
-    return sorted(files)
 
 
 localrules:

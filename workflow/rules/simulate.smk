@@ -40,21 +40,6 @@ wildcard_constraints:
     slot=r"\d+",
 
 
-def verify_settings(wildcards) -> str:
-    return settings.as_json(settings.verify(config, PLAN.verification_cases[wildcards.model]))
-
-
-def verify_batch_tables(wildcards) -> list[str]:
-    """The batch tables of a model; none for a model of one batch: its `verify` job does it all (refinement included)."""
-    count = VERIFY_BATCHES[wildcards.model]
-    return [] if count == 1 else [f"results/verification/{wildcards.model}/batch{i}.nc" for i in range(count)]
-
-
-def verify_round_folders(model: str, rounds: range) -> list[str]:
-    """The slot folders of refinement ``rounds`` (round by round, slot by slot)."""
-    return [f"results/verification/{model}/round{r}_slot{s}" for r in rounds for s in range(VERIFY_SLOTS)]
-
-
 rule verification_batch:
     input:
         code=step_sources("verify"),

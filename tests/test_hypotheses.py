@@ -182,3 +182,21 @@ def test_config_refuses_bad_hypotheses(tmp_path, overlay, needle):
     with pytest.raises(ConfigError, match=r"config\.hypotheses") as info:
         load_config(["config/config.yaml", path])
     assert needle in str(info.value)
+
+
+@pytest.mark.parametrize("variant", ["free-spin", "transit-lag"])
+def test_a_sweep_of_a_model_with_its_own_route_is_solved_at_once_as_point_by_point(variant):
+    """The batch route along a sweep gives the roots that one call per point gives (to Newton's tolerance)."""
+    from calstudy.numerics.variant_linear import variant_eigenanalysis
+    from calstudy.physics.variants import variant_model
+    from calstudy.studies.hypotheses import _along
+
+    model = variant_model("two-roller", [variant])
+    base = model.parameters()
+    axis = _axis({**BEDDING, "num": 4})
+    lam, _, _, ok = _along(model, base, {}, axis)
+    assert ok.all()
+    for i, x in enumerate(axis.values):
+        one = variant_eigenanalysis(model, model.parameters({"kby": float(base["kby"]) * x}))
+        reps = one.representatives
+        np.testing.assert_allclose(lam[i], one.eigenvalues[..., reps], rtol=1e-10)

@@ -198,8 +198,16 @@ def _along(model: NipModel, base: Parameters, overrides: Mapping[str, float], ax
     if getattr(model, "eigen_route", None) is None:
         lam, cond, shapes = _modes(variant_eigenanalysis(model, model.parameters(swept)))
         return lam, cond, shapes, np.ones(values.size, bool)
-    # a model with its own eigen route (e.g. a delay, solved by Newton's method): point by point; a
-    # point where the route fails (singular Newton step, no convergence) is NaN and counted
+    # a model with its own eigen route (a delay solved by Newton's method, the free roller's torque
+    # balance): the whole sweep at once where the route solves it (the same roots as point by point,
+    # tests/test_hypotheses.py), else point by point, a point where the route fails (singular Newton
+    # step, no convergence) NaN and counted
+    try:
+        lam, cond, shapes = _modes(variant_eigenanalysis(model, model.parameters(swept)))
+    except (np.linalg.LinAlgError, ArithmeticError, RuntimeError, ValueError):
+        lam = None
+    if lam is not None and np.all(np.isfinite(lam)):
+        return lam, cond, shapes, np.ones(values.size, bool)
     rows, ok = [], np.ones(values.size, bool)
     for i in range(values.size):
         p = model.parameters({k: (v[i] if np.ndim(v) else v) for k, v in swept.items()})

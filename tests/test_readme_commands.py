@@ -261,7 +261,11 @@ def test_recording_commands(command, ci_study):
         return  # the native viewer needs a display
     web, grpc = _free_port(), _free_port()
     cmd = [*shlex.split(_in_venv(shlex.join(words))), "--web-viewer-port", str(web), "--port", str(grpc)]
-    proc = subprocess.Popen(cmd, cwd=ci_study.root, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=ENV)
+    # `rerun` is a wrapper that starts the viewer binary: a session of its own, so that the whole group
+    # is stopped (a SIGTERM to the wrapper alone left the server serving at ~70 % of a core)
+    proc = subprocess.Popen(
+        cmd, cwd=ci_study.root, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=ENV, start_new_session=True
+    )
     try:
         deadline, status = time.monotonic() + 60, None
         while time.monotonic() < deadline and proc.poll() is None:
@@ -273,12 +277,16 @@ def test_recording_commands(command, ci_study):
                 time.sleep(0.5)
         assert status == 200, proc.poll()
     finally:
-        proc.send_signal(signal.SIGTERM)
-        try:
-            proc.wait(10)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            proc.wait()
+        _stop(proc)
+    gone = time.monotonic() + 10
+    while time.monotonic() < gone and _serving(web):
+        time.sleep(0.2)
+    assert not _serving(web), "the viewer still serves after its process group was stopped"
+
+
+def _serving(port: int) -> bool:
+    with socket.socket() as sock:
+        return sock.connect_ex(("127.0.0.1", port)) == 0
 
 
 @pytest.mark.slow

@@ -49,6 +49,15 @@ def module_imports(module: str) -> set[str]:
     path = module_file(module)
     if path is None:
         return set()
+    stat = path.stat()
+    return set(_parsed_imports(module, path, stat.st_mtime_ns, stat.st_size))
+
+
+@cache
+def _parsed_imports(module: str, path: Path, mtime_ns: int, size: int) -> frozenset[str]:
+    # Keyed by the file's mtime and size, so an edited file is parsed again. Without the cache
+    # every rule's input function parsed its whole closure anew: ~1000 parses, 8 of the 10 s that
+    # `snakemake -n reports` took.
     is_package = path.name == "__init__.py"
     out: set[str] = set()
     for node in ast.walk(ast.parse(path.read_text(), filename=str(path))):
@@ -63,7 +72,7 @@ def module_imports(module: str) -> set[str]:
                 target = node.module or ""
             out.add(target)
             out.update(f"{target}.{a.name}" for a in node.names if a.name != "*")  # `from pkg import submodule`
-    return {m for m in out if m.split(".")[0] == "calstudy" and module_file(m) is not None}
+    return frozenset(m for m in out if m.split(".")[0] == "calstudy" and module_file(m) is not None)
 
 
 @cache

@@ -323,32 +323,46 @@ def rendered(fig):
     return canvas.get_renderer()
 
 
-def cell_centres(collection) -> np.ndarray:
-    """Centres (data units, geometric for the log axes) of the rectangles of a PolyCollection."""
-    out = []
-    for path in collection.get_paths():
-        v = np.asarray(path.vertices[:4], float)
-        out.append(np.sqrt(v.min(axis=0) * v.max(axis=0)))
-    return np.asarray(out)
+def hatched_cells(collection, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """How many hatched rectangles of a PolyCollection hold each grid point ``(x[i], y[j])``; shape ``(len(x), len(y))``."""
+    from matplotlib.path import Path
+
+    rects = [Path(p.vertices[:4]) for p in collection.get_paths()]
+    return np.array([[sum(r.contains_point((xi, yj)) for r in rects) for yj in y] for xi in x])
 
 
 def test_stability_map_hatches_exactly_the_cells_where_a_premise_fails():
     rng = np.random.default_rng(3)
     smax = rng.normal(size=(5, 4)) * 0.01
     valid = rng.random((5, 4)) > 0.4
+    valid[1:4, 1:3] = False  # a block of six cells: fewer rectangles than cells
     ds = with_validity(map_dataset(smax), valid)
     ax = figures.stability_map(ds).axes[0]
     hatch = by_gid(ax, "invalid")
     assert hatch.get_hatch() == style.INVALID_HATCH["hatch"]
-    centres = cell_centres(hatch)
+    # every grid point (a cell's centre) lies in one hatched rectangle where a premise fails, in none where all hold
+    np.testing.assert_array_equal(hatched_cells(hatch, ds["d_scale"].values, ds["kby_scale"].values), (~valid).astype(int))
+    assert len(hatch.get_paths()) < np.count_nonzero(~valid)
+    # the rectangles' edges are the cell edges (geometric midpoints of the log grid), within the map
     d, k = ds["d_scale"].values, ds["kby_scale"].values
-    drawn = {(int(np.argmin(np.abs(np.log(d / cx)))), int(np.argmin(np.abs(np.log(k / cy))))) for cx, cy in centres}
-    assert len(drawn) == len(centres)
-    assert drawn == {(int(i), int(j)) for i, j in np.argwhere(~valid)}
-    # every hatched cell is centred on its grid point (geometric midpoints of the log edges)
-    np.testing.assert_allclose(sorted(map(tuple, centres)), sorted((d[i], k[j]) for i, j in np.argwhere(~valid)), rtol=1e-12)
+    ed, ek = np.sqrt(d[1:] * d[:-1]), np.sqrt(k[1:] * k[:-1])
+    for path in hatch.get_paths():
+        v = np.asarray(path.vertices[:4], float)
+        for value, edges, grid in ((v[:, 0], ed, d), (v[:, 1], ek, k)):
+            inner = value[(value > grid[0]) & (value < grid[-1])]
+            assert all(np.isclose(edges, e, rtol=1e-12).any() for e in inner)
     legend = [t.get_text() for t in ax.get_legend().get_texts()]
     assert any("stick_zone_friction" in t and "contact" not in t for t in legend)  # only the failing premise is named
+
+
+def test_stability_map_legend_is_below_the_axes_and_hides_no_mark():
+    ds = crossing_map(valid_from=0.5)
+    fig = figures.stability_map(ds)
+    renderer = rendered(fig)
+    ax = fig.axes[0]
+    legend = ax.get_legend().get_window_extent(renderer)
+    assert legend.y1 < ax.get_window_extent(renderer).y0  # wholly below the axes: over no cell, line or point
+    assert legend.y1 < ax.xaxis.label.get_window_extent(renderer).y0  # and below the axis label
 
 
 def test_stability_map_without_validity_draws_no_hatching_and_a_solid_boundary():

@@ -90,11 +90,12 @@ __all__ = [
 
 #: A growth-rate axis switches to symlog when |σ| spans more than this ratio.
 SYMLOG_SPAN = 1e3
-#: A map of more cells is dense: its colour mesh and hatching are rasterised in vector output, and its
-#: hatched cells are drawn as a few rectangles that cover them (one per cell below this).
+#: A map of more cells is dense: its colour mesh and hatching are rasterised in vector output.
 DENSE_MAP_CELLS = 10_000
 #: At most this many root-found boundary points are marked on a map (evenly chosen in stored order).
 MAX_BOUNDARY_DOTS = 400
+#: Where a map's legend goes: centred below the axes (under the axis label), so it hides no cell, line or point.
+MAP_LEGEND: dict[str, Any] = {"loc": "upper center", "bbox_to_anchor": (0.5, -0.12)}
 
 
 # -- what the dataset says ------------------------------------------------------------------------
@@ -634,9 +635,10 @@ def stability_map_panel(ax: Any, ds: xr.Dataset, *, colorbar: bool = True) -> No
     hatched cells (``"invalid"``): a premise fails there (stored ``valid`` = 0). The
     (white-filled) ring is the reference point, kept inside the axes. Without a
     boundary, a note says where the map is stable. The legend says what each mark means.
-    A dense map (more than :data:`DENSE_MAP_CELLS` cells) rasterises its colour mesh and
-    hatching in vector output, hatches its invalid region as a few covering rectangles
-    (:func:`_cell_rectangles`) and puts its legend below the axes.
+    The hatching is a few rectangles that cover exactly the cells where a premise fails
+    (:func:`_cell_rectangles`); the legend is below the axes (:data:`MAP_LEGEND`). A dense
+    map (more than :data:`DENSE_MAP_CELLS` cells) rasterises its colour mesh and hatching
+    in vector output.
     """
     a0, a1 = sweep_axes(ds)[:2]
     smax = np.asarray(ds["max_growth_rate"].transpose(a0, a1).values, float)
@@ -658,8 +660,8 @@ def stability_map_panel(ax: Any, ds: xr.Dataset, *, colorbar: bool = True) -> No
     handles: list[Any] = []
     mask = valid_mask(ds, [a0, a1])
     if mask is not None and not mask.all():
-        few = np.count_nonzero(~mask) <= DENSE_MAP_CELLS
-        blocks = [(i, i, j, j) for i, j in np.argwhere(~mask)] if few else _cell_rectangles(~mask)
+        # a few rectangles that cover the cells, not one polygon per cell (3600 of a 71 x 51 map took ~1 s a draw)
+        blocks = _cell_rectangles(~mask)
         cells = [[(ex[a], ey[c]), (ex[b + 1], ey[c]), (ex[b + 1], ey[d + 1]), (ex[a], ey[d + 1])] for a, b, c, d in blocks]
         ax.add_collection(PolyCollection(cells, gid="invalid", rasterized=dense, **style.INVALID_HATCH), autolim=False)
         names = failing_premises(ds)
@@ -708,9 +710,9 @@ def stability_map_panel(ax: Any, ds: xr.Dataset, *, colorbar: bool = True) -> No
     )
     if mask is not None and mask.all():
         handles.append(Patch(facecolor="none", edgecolor="none", label="every premise holds in the map"))
-    # "best" tests every path of the mesh (10⁶ of a dense map, minutes): a dense map's legend goes below the axes
-    where = {"loc": "upper center", "bbox_to_anchor": (0.5, -0.12)} if dense else {"loc": "best"}
-    ax.legend(handles=handles, fontsize=style.LEGEND_SIZE, framealpha=style.LEGEND_FRAME_ALPHA, **where)
+    # below the axes, never over the map: loc="best" tests every vertex of every hatched cell at every draw
+    # (3600 cells: ~1 s a draw, six draws per PNG + SVG; 10⁶ of a dense map: minutes)
+    ax.legend(handles=handles, fontsize=style.LEGEND_SIZE, framealpha=style.LEGEND_FRAME_ALPHA, **MAP_LEGEND)
     if logx:
         ax.set_xscale("log")
     if logy:

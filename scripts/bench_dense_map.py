@@ -51,20 +51,25 @@ assemble_linear(grid, [linear_chunk(grid, 0, 2), linear_chunk(grid, 1, 2)])
 
 
 def tree_rss(proc: psutil.Process) -> tuple[int, int]:
-    """Resident memory of ``proc`` and all its descendants (bytes): the sum and the largest single process."""
+    """Memory of ``proc`` and all its descendants (bytes): the sum of their PSS and the largest single RSS.
+
+    PSS (proportional set size) counts a page shared by k processes 1/k in each, so the sum is
+    the memory the tree holds: the run's warm worker (calstudy.pipeline.worker) and its forks
+    share the pages of everything the worker imported, which summed RSS would count once per fork.
+    """
     total, largest = 0, 0
     for p in [proc, *proc.children(recursive=True)]:
         try:
-            rss = p.memory_info().rss
+            full = p.memory_full_info()
         except (psutil.NoSuchProcess, psutil.AccessDenied):
             continue
-        total += rss
-        largest = max(largest, rss)
+        total += getattr(full, "pss", full.rss)
+        largest = max(largest, full.rss)
     return total, largest
 
 
 def run_measured(cmd: list[str], cwd: Path, env: dict[str, str], log: Path) -> tuple[int, float, int, int]:
-    """Run ``cmd``; return its exit status, wall time (s), peak tree RSS and peak single-process RSS (bytes)."""
+    """Run ``cmd``; return its exit status, wall time (s), peak tree PSS and peak single-process RSS (bytes)."""
     peak_total, peak_single = 0, 0
     with open(log, "w") as out:
         start = time.perf_counter()
@@ -119,7 +124,10 @@ def main(argv: list[str] | None = None) -> int:
         print("\n".join((work / "bench.log").read_text().splitlines()[-40:]))
         return 1
     print(f"wall time: {wall:.1f} s")
-    print(f"peak memory of the process tree: {peak_total / 2**20:.0f} MB (largest single process {peak_single / 2**20:.0f} MB)")
+    print(
+        f"peak memory of the process tree: {peak_total / 2**20:.0f} MB, sum of PSS"
+        f" (largest single process {peak_single / 2**20:.0f} MB RSS)"
+    )
     print("jobs (Snakemake benchmark files):")
     for job, seconds, rss in job_table(work):
         print(f"  {job:40s} {seconds:7.1f} s  max RSS {rss:7.0f} MB")

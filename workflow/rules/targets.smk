@@ -3,6 +3,10 @@
 # DAMPING_CASES, ...), read lazily when the DAG is built, so this file can be included before them.
 
 from calstudy.data.netcdf import damaged_datasets
+from calstudy.pipeline import worker
+
+# the run's warm worker, started in onstart (below)
+WORKER: dict = {}
 
 
 def study_outputs(wildcards) -> dict:
@@ -48,3 +52,17 @@ onstart:
             + "\n  ".join(_damaged)
             + "\ndelete them and run the workflow again: Snakemake rebuilds them (and what depends on them)"
         )
+    # The run's warm worker (calstudy.pipeline.worker): the jobs' imports paid once. Local runs only:
+    # a SLURM job must run where SLURM put it, so with any other executor the jobs start cold.
+    if workflow.local_exec and workflow.is_main_process:
+        os.makedirs("logs", exist_ok=True)
+        WORKER["server"] = worker.start(log="logs/worker.log")
+
+
+# The worker stops with the run (and by itself should Snakemake be killed).
+onsuccess:
+    worker.stop(WORKER.pop("server", None))
+
+
+onerror:
+    worker.stop(WORKER.pop("server", None))

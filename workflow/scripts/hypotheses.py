@@ -1,5 +1,9 @@
 """Snakemake's call of step ``hypotheses``; stand-alone: ``calstudy run hypotheses --help``."""
 
+from calstudy.pipeline.worker import delegate
+
+delegate(snakemake, __file__)  # noqa: F821 - in the run's warm worker if there is one (calstudy.pipeline.worker)
+
 import json
 
 from calstudy.pipeline.provenance import Provenance, logged

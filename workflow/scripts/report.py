@@ -1,5 +1,9 @@
 """Snakemake's call of step ``report``; stand-alone: ``calstudy run report --help``."""
 
+from calstudy.pipeline.worker import delegate
+
+delegate(snakemake, __file__)  # noqa: F821 - in the run's warm worker if there is one (calstudy.pipeline.worker)
+
 import json
 import os
 

@@ -1,5 +1,9 @@
 """Snakemake's call of step ``verification_table``; stand-alone: ``calstudy run verification_table --help``."""
 
+from calstudy.pipeline.worker import delegate
+
+delegate(snakemake, __file__)  # noqa: F821 - in the run's warm worker if there is one (calstudy.pipeline.worker)
+
 from calstudy.pipeline.provenance import Provenance, logged
 from calstudy.pipeline.steps import verification_table
 

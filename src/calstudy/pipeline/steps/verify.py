@@ -40,7 +40,6 @@ import xarray as xr
 from calstudy.data.netcdf import read_dataset, write_dataset
 from calstudy.physics.models import get_model
 from calstudy.pipeline.provenance import Provenance
-from calstudy.presentation.recording import write_recording
 from calstudy.studies.verification import (
     VerificationPlan,
     plan_verification,
@@ -90,6 +89,8 @@ def _plan(model: str, cases: Mapping[str, Mapping[str, float]], periods: int) ->
 
 def _write_trajectories(trajectories: Sequence[xr.Dataset], out_dir: Path, recordings: bool, provenance: Provenance) -> None:
     out_dir.mkdir(parents=True, exist_ok=True)
+    if recordings and trajectories:  # rerun is imported only by a job that writes recordings (~0.5 s)
+        from calstudy.presentation.recording import write_recording
     for ds in trajectories:
         name = ds.attrs["run_id"]
         write_dataset(ds, out_dir / f"{name}.nc", config_hash=provenance.config_sha256, history=provenance.history())

@@ -12,9 +12,11 @@ from calstudy.numerics.linearization import linearize
 from calstudy.physics.closed_forms import single_slip_matrices, single_stick_matrices
 from calstudy.physics.models import get_model
 from calstudy.studies.damping_paradox import (
+    _ROOT_GRID,
     TABLE1_DAMPING,
     ZIEGLER_DAMPED_LIMIT,
     ZIEGLER_UNDAMPED_LOAD,
+    _nearest_root,
     coincidence_stiffness,
     confirm_by_simulation,
     damping_study,
@@ -105,6 +107,30 @@ def test_diagonal_damping_gives_the_factorised_roots(name, overrides):
         roots = np.concatenate([np.roots([m, sys.D[i, 0, 0], sys.S[i, 0, 0]]), np.roots([m, sys.D[i, 1, 1], sys.S[i, 1, 1]])])
         assert sigma[i] == pytest.approx(roots.real.max(), abs=1e-9 + 1e-9 * abs(roots.real.max()))
         assert sigma[i] <= 1e-9
+
+
+@pytest.mark.parametrize("c", [0.0, 1.0, 400.0])
+def test_nearest_root_from_a_batched_scan_is_the_point_by_point_walk(c):
+    """The bracketing scan of :func:`damping_study` as one batch: each point's value as alone, the same roots as the walk."""
+    model = get_model("single-slip")
+    lin = nip_linearisation(model, model.parameters({"slip": 0.01}))
+
+    def sigma(x: float) -> float:
+        return float(single_roller_system(lin, np.array(x), TABLE1_DAMPING, TABLE1_DAMPING, np.array(c)).max_growth_rate()[0])
+
+    found = []
+    for side in (+1.0, -1.0):
+        scan = np.concatenate([[0.0], side * _ROOT_GRID])
+        scanned, _ = single_roller_system(lin, scan, TABLE1_DAMPING, TABLE1_DAMPING, np.array(c)).max_growth_rate()
+        assert [sigma(x) for x in scan[::15]] == list(scanned[::15])  # bit for bit
+        walked, batched = _nearest_root(sigma, side), _nearest_root(sigma, side, scanned)
+        assert (math.isnan(walked) and math.isnan(batched)) or walked == batched
+        found.append(walked)
+    if c > 0:  # the inclined dashpot destabilises the coincidence: a root on each side
+        for side, root in zip((+1.0, -1.0), found, strict=True):
+            assert 0 < root < 1 and sigma(side * root * (1 - 1e-6)) > 0 > sigma(side * root * (1 + 1e-6))
+    else:  # diagonal damping only: stable at the coincidence, no root
+        assert all(math.isnan(r) for r in found)
 
 
 def test_inclined_dashpot_at_the_coincidence_grows_as_its_square_root():

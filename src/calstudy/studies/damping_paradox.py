@@ -367,20 +367,35 @@ def _axis(top: float, num: int, decades: float) -> np.ndarray:
     return np.concatenate([[0.0], np.geomspace(top * 10.0**-decades, top, num - 1)])
 
 
-def _nearest_root(sigma: Callable[[float], float], side: float) -> float:
+#: The bracketing grid of :func:`_nearest_root`: ``|δ|`` from 1e-9 to 1.
+_ROOT_GRID = np.geomspace(1e-9, 1.0, 181)
+
+
+def _nearest_root(sigma: Callable[[float], float], side: float, scanned: np.ndarray | None = None) -> float:
     """``|δ|`` of the sign change of ``sigma`` nearest to ``δ = 0`` on one side (NaN: stable at 0 or none up to 1).
 
-    Brackets on ``±geomspace(1e-9, 1)`` first, so that a farther root (e.g. at ``k_x → 0``) is not taken.
+    Brackets on ``±geomspace(1e-9, 1)`` (:data:`_ROOT_GRID`) first, so that a farther root (e.g. at
+    ``k_x → 0``) is not taken. ``scanned``: ``sigma`` at ``0`` and at ``side · _ROOT_GRID`` evaluated
+    beforehand as one batch (each point's eigenproblem is solved alone either way: the same values as
+    point by point); without it the grid is walked point by point up to the first ``sigma <= 0``.
     """
-    if not sigma(0.0) > 0:
+    if scanned is None:
+        if not sigma(0.0) > 0:
+            return math.nan
+        prev = 0.0
+        for x in _ROOT_GRID:
+            if sigma(side * x) <= 0:
+                return abs(stability_boundary(sigma, side * prev, side * x))
+            prev = x
         return math.nan
-    grid = np.geomspace(1e-9, 1.0, 181)
-    prev = 0.0
-    for x in grid:
-        if sigma(side * x) <= 0:
-            return abs(stability_boundary(sigma, side * prev, side * x))
-        prev = x
-    return math.nan
+    if not scanned[0] > 0:
+        return math.nan
+    hits = np.flatnonzero(scanned[1:] <= 0)
+    if not hits.size:
+        return math.nan
+    k = int(hits[0])
+    prev = float(_ROOT_GRID[k - 1]) if k else 0.0
+    return abs(stability_boundary(sigma, side * prev, side * float(_ROOT_GRID[k])))
 
 
 def damping_study(
@@ -468,14 +483,18 @@ def damping_study(
             detuning=det,
             c=d_axis,
         )
+        # the bracketing scans of every damping and both sides as one batch: (damping, side, 0 then the grid)
+        sides = np.array([+1.0, -1.0])
+        scan_det = np.concatenate([np.zeros((2, 1)), sides[:, None] * _ROOT_GRID], axis=1)
+        scanned, _ = single_roller_system(lin, scan_det[None, :, :], d_ref, d_ref, d_axis[:, None, None], angle).max_growth_rate()
         low, high = [], []
-        for c in d_axis:
+        for c, scan_c in zip(d_axis, scanned, strict=True):
 
             def sigma(x: float, c: float = c) -> float:
                 return float(single_roller_system(lin, np.array(x), d_ref, d_ref, np.array(c), angle).max_growth_rate()[0])
 
-            high.append(_nearest_root(sigma, +1.0))
-            low.append(_nearest_root(sigma, -1.0))
+            high.append(_nearest_root(sigma, +1.0, scan_c[0]))
+            low.append(_nearest_root(sigma, -1.0, scan_c[1]))
         width = 0.5 * (np.asarray(low) + np.asarray(high))
         # the wedge's law: above the onset (first interval dropped), well below the diagonal damping d0
         finite = np.flatnonzero(np.isfinite(width) & (d_axis <= 0.1 * d_ref))

@@ -252,3 +252,23 @@ def test_batches_are_contiguous_and_cover_every_case() -> None:
     assert batch_count(["one"]) == 1
     with pytest.raises(ValueError, match="index = 2"):
         batch_cases(names, 2, 2)
+
+
+def test_the_integrators_unchecked_calls_give_the_checked_calls_numbers() -> None:
+    from calstudy.numerics.integrator import EquationsOfMotion, integrate_fixed_step
+
+    model = get_model("two-roller")
+    points = model.parameters(d1x=np.array([300.0, 400.0, 500.0]))
+    z0 = np.random.default_rng(7).normal(scale=1e-7, size=(3, 8))
+    rhs = EquationsOfMotion(model, points)
+    fast = rhs.for_rows(3)
+    assert fast is not rhs  # the faithful model takes the compiled route
+    np.testing.assert_array_equal(fast(z0), rhs(z0))
+    assert (rhs.evaluations, rhs.states) == (2, 6)
+    with pytest.raises(ValueError, match="rows = 2"):
+        rhs.for_rows(2)
+    # the integrator's loop (unchecked calls) against the same loop through the checked call, bit for bit
+    h = np.array([2e-4, 1e-4, 5e-5])
+    checked = EquationsOfMotion(model, points)
+    np.testing.assert_array_equal(integrate_fixed_step(rhs, z0, h, 30), integrate_fixed_step(lambda z: checked(z), z0, h, 30))
+    assert rhs.evaluations - 2 == checked.evaluations == 30 * 12 and rhs.states - 6 == checked.states

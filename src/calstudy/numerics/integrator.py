@@ -172,6 +172,29 @@ class EquationsOfMotion:
             else None
         )
 
+    def for_rows(self, rows: int) -> Callable[[np.ndarray], np.ndarray]:
+        """``self`` as a function of ``rows`` states at a time, for a loop that calls it many times (the integrator's).
+
+        The compiled route's call without its checks of each call's input: the states must be a
+        C-contiguous float array of shape ``(rows, 2n)``, which :func:`integrate_fixed_step` makes
+        sure of. Returns the same numbers as calling ``self``, and counts the calls the same way;
+        without the compiled route (a variant, a subclass that adds forces), ``self``.
+        """
+        compiled = self._compiled
+        if compiled is None:
+            return self
+        if compiled.batch is not None and rows != compiled.batch:
+            raise ValueError(f"rows = {rows} is not allowed: the parameters are a batch of {compiled.batch} points")
+        kernel, model_id, params = compiled.kernel, compiled.model_id, compiled.params
+        bearing, rule = compiled.bearing, compiled.rule
+
+        def rhs(z: np.ndarray) -> np.ndarray:
+            self.evaluations += 1
+            self.states += rows
+            return kernel(model_id, params, z, bearing, rule)
+
+        return rhs
+
     def forces(self, q: np.ndarray, qdot: np.ndarray) -> np.ndarray:
         """``F_0 + Q(q, q̇) - D_b q̇ - K_b q`` (N), dofs last."""
         return self.prestress + self.model.nip_forces(self.p, q, qdot) - self.stiffness * q - self.damping * qdot
@@ -222,7 +245,7 @@ def integrate_fixed_step(
         States at ``t = k·store_every·h``, ``k = 0 .. n_steps // store_every``;
         shape ``(n_store, B, m)``.
     """
-    z = np.array(z0, dtype=float)
+    z = np.array(z0, dtype=float, order="C")
     if z.ndim != 2:
         raise ValueError(f"z0 must have shape (batch, states), got {z.shape}")
     if n_steps < 0 or store_every < 1:
@@ -239,16 +262,21 @@ def integrate_fixed_step(
     rows = [DOP853_A[i, :i].reshape(1, i) for i in range(stages)]
     weights = DOP853_B.reshape(1, stages)
     combined = np.empty((1, flat.shape[1]))
+    increment = combined.reshape(z.shape)  # a view of the stage combination, as a state array
+    stage = np.empty_like(z)  # the state a stage is evaluated at
+    f = rhs.for_rows(z.shape[0]) if isinstance(rhs, EquationsOfMotion) and z.shape[1] == 2 * rhs.n else rhs
     out = np.empty((n_steps // store_every + 1, *z.shape))
     out[0] = z
     started = last = time.perf_counter()
     for step in range(1, n_steps + 1):
-        k[0] = rhs(z)
+        k[0] = f(z)
         for i in range(1, stages):
             np.dot(rows[i], flat[:i], out=combined)
-            k[i] = rhs(z + hh * combined.reshape(z.shape))
+            np.multiply(hh, increment, out=stage)
+            np.add(z, stage, out=stage)  # z + h·Σ a_ij k_j: the same operations as before, into a buffer
+            k[i] = f(stage)
         np.dot(weights, flat, out=combined)
-        z = z + hh * combined.reshape(z.shape)
+        z = z + hh * increment
         if step % store_every == 0:
             out[step // store_every] = z
         now = time.perf_counter()

@@ -158,16 +158,26 @@ def test_standard_route_equals_the_pencil_route(name: str, overrides: dict) -> N
     _assert_same_analysis(fast, ref, 1e-10)
 
 
-def test_compiled_vector_pass_equals_the_numpy_one() -> None:
+def test_compiled_vector_pass_equals_the_numpy_one(monkeypatch: pytest.MonkeyPatch) -> None:
     """The standard route's normalisation: compiled kernel and numpy version agree to 1e-12."""
+    from calstudy.numerics import eigen
     from calstudy.physics.kernels import use_kernels
 
     model = get_model("two-roller")
     system = linearize(model, model.parameters(kby=np.linspace(4e11, 1.6e12, 30), slip2=5e-5))
+    plain_small = eigenanalysis(system)  # a small batch: below COMPILED_FINISH_MIN_SIZE
+    calls = []
+    compiled_finish = eigen._finish_compiled
+    monkeypatch.setattr(eigen, "_finish_compiled", lambda *a: calls.append(1) or compiled_finish(*a))
+    assert eigenanalysis(system).eigenvalues.shape == (30, 8) and not calls  # the numpy pass
+    monkeypatch.setattr(eigen, "COMPILED_FINISH_MIN_SIZE", 30 * 8 * 8)
     compiled = eigenanalysis(system)
+    assert calls == [1]  # the compiled pass from this batch size on
     with use_kernels(False):
         plain = eigenanalysis(system)
+    assert calls == [1]
     _assert_same_analysis(compiled, plain, 1e-12)
+    _assert_same_analysis(plain_small, plain, 0.0)
 
 
 def _flutter_pair(gap: np.ndarray):

@@ -68,6 +68,10 @@ EIGEN_METHODS = ("auto", "standard", "pencil")
 #: Largest eigenvalue condition number ``κ'`` of the scaled standard problem at which ``"auto"`` keeps the
 #: standard route for a point; above it the point goes to ``ggev`` (module docstring).
 STANDARD_MAX_CONDITION = 1e4
+#: Smallest batch (points × ``(2n)²``) whose vector pass the standard route compiles (:func:`_finish_compiled`);
+#: smaller ones take the numpy pass (:func:`_finish_numpy`, the same numbers to 1e-12), because below it numba's
+#: first call in a process (its import and cache load) costs more than the numpy pass saves.
+COMPILED_FINISH_MIN_SIZE = 1_500_000
 
 #: Columns of :class:`EigenTable`'s text form: key, heading, number format.
 _TABLE_COLUMNS = (
@@ -343,7 +347,7 @@ def _standard_route(system: LinearSystem) -> tuple[np.ndarray, np.ndarray, np.nd
                 pass
     order = ordered_eigenvalues(lam)
     w = omega[..., 0, 0]
-    if diagonal and shape and kernels.enabled():
+    if diagonal and shape and kernels.enabled() and lam.size * lam.shape[-1] >= COMPILED_FINISH_MIN_SIZE:
         return _finish_compiled(lam, vec, inv, order, w, m_diag)
     return _finish_numpy(lam, vec, inv, order, w, mass, m_diag if diagonal else None)
 
@@ -470,8 +474,9 @@ def _finish_compiled(
     """:func:`_finish_numpy` (diagonal ``M``) by :func:`_finish_kernel`, compiled by numba on first use.
 
     The numpy version spends about as long as :func:`numpy.linalg.inv` in a dozen passes over the
-    vectors; the kernel makes one (tests/test_eigen.py compares both to 1e-12). Switched off with the
-    faithful models' compiled forces (:func:`calstudy.physics.kernels.use_kernels`). ``vec`` and ``inv``
+    vectors; the kernel makes one (tests/test_eigen.py compares both to 1e-12). Used for batches of at
+    least :data:`COMPILED_FINISH_MIN_SIZE`; switched off with the faithful models' compiled forces
+    (:func:`calstudy.physics.kernels.use_kernels`). ``vec`` and ``inv``
     (fresh arrays of LAPACK) are overwritten by the right and left vectors.
     """
     if not _compiled_finish:

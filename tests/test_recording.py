@@ -64,6 +64,17 @@ def _scalars(temporal, entity: str) -> np.ndarray:
     return np.array(temporal[entity]["Scalars:scalars"], dtype=float)
 
 
+def _assert_draws(temporal, entity: str, t_ns: np.ndarray, values: np.ndarray) -> None:
+    """The entity's rows are samples ``(t_ns, values)`` bit for bit, and the lines between them pass through every sample."""
+    times = np.array(temporal[entity]["sim_time"], dtype=np.int64)
+    index = np.searchsorted(t_ns, times)
+    assert np.array_equal(t_ns[index], times) and index[0] == 0 and index[-1] == len(t_ns) - 1
+    logged = _scalars(temporal, entity)
+    np.testing.assert_array_equal(logged, values[index])
+    for j in range(values.shape[1]):  # a dropped sample lies inside a run of equal values: interpolation is exact
+        np.testing.assert_array_equal(np.interp(t_ns.astype(float), times.astype(float), logged[:, j]), values[:, j])
+
+
 def _frames(ds, temporal, entity: str = "rollers/circles") -> np.ndarray:
     """Dataset sample index of each 2D frame (frames are drawn at dataset samples, fewer than all of them)."""
     t_ns = np.round(ds["time"].values * 1e9).astype(np.int64)
@@ -92,26 +103,23 @@ def test_time_series_are_the_datasets_values_bit_for_bit_at_the_right_times(writ
     for var in ("q", "qdot"):
         assert temporal[var]["sim_time"] == t_ns.tolist()
         np.testing.assert_array_equal(_scalars(temporal, var), ds[var].transpose("time", "dof").values)
-    for j, dof in enumerate(ds["dof"].values):
-        entity = f"nip_force/{dof}"
-        assert temporal[entity]["sim_time"] == t_ns.tolist()
-        np.testing.assert_array_equal(_scalars(temporal, entity)[:, 0], ds["nip_force"].values[:, j])
-    # s_stick/s_hat: at the times it exists only (NaN in the dataset where a roller is lifted off)
+    # one entity, one series per degree of freedom (zero while lifted off: a run of equal values)
+    _assert_draws(temporal, "nip_force", t_ns, ds["nip_force"].transpose("time", "dof").values)
+    # s_stick/s_hat: at the times it exists only (NaN in the dataset where a roller is lifted off); inside a
+    # run of equal values only the run's ends are logged, and the line drawn through them is the dataset's
     frac = ds["s_stick_fraction"].transpose("time", "roller").values
     assert np.isnan(frac).any() and np.isfinite(frac).any()
     for i, roller in enumerate(ds["roller"].values):
         present = np.isfinite(frac[:, i])
-        entity = f"regime/s_stick_fraction/{roller}"
-        assert temporal[entity]["sim_time"] == t_ns[present].tolist()
-        np.testing.assert_array_equal(_scalars(temporal, entity)[:, 0], frac[present, i])
+        _assert_draws(temporal, f"regime/s_stick_fraction/{roller}", t_ns[present], frac[present, i : i + 1])
     assert not any(np.isnan(_scalars(temporal, e)).any() for e in temporal if "Scalars:scalars" in temporal[e])
     # contact: logged where it changes (and at the end); the step function it draws (StepAfter) is the dataset's
     contact_times = np.array(temporal["regime/in_contact"]["sim_time"])
     drawn = _scalars(temporal, "regime/in_contact")[np.searchsorted(contact_times, t_ns, side="right") - 1, 0]
     np.testing.assert_array_equal(drawn, ds["in_contact"].values)
     assert contact_times[0] == t_ns[0] and contact_times[-1] == t_ns[-1] and len(contact_times) < len(t_ns)
-    np.testing.assert_array_equal(_scalars(temporal, "nip_geometry/h_min")[:, 0], ds["h_min"].values)
-    np.testing.assert_array_equal(_scalars(temporal, "nip_geometry/s_hat")[:, 0], ds["s_hat"].values)
+    geometry = np.column_stack([ds["h_min"].values, ds["s_hat"].values])
+    _assert_draws(temporal, "nip_geometry", t_ns, geometry)
     # Times to within half a nanosecond of the dataset's.
     assert np.max(np.abs(np.array(temporal["q"]["sim_time"]) * 1e-9 - ds["time"].values)) <= 0.5e-9
 
@@ -120,7 +128,7 @@ def test_series_are_named_after_the_degrees_of_freedom(written):
     ds, _, _, _, static = written
     names = static["q"]["SeriesLines:names"][0]
     assert names == [str(d) for d in ds["dof"].values]
-    assert static["nip_force/y2"]["SeriesLines:names"][0] == ["Q_y2"]
+    assert static["nip_force"]["SeriesLines:names"][0] == [f"Q_{d}" for d in ds["dof"].values]
 
 
 def test_roller_circles_are_drawn_at_the_exaggerated_centres(written):
@@ -146,8 +154,7 @@ def test_exaggeration_and_versions_are_stated_in_the_recording(written):
     p = json.loads(ds.attrs["parameters"])
     largest = np.max(np.hypot(ds["q"].values[:, 0::2], ds["q"].values[:, 1::2]))
     assert 0.045 * p["r1"] <= factor * largest <= 0.05 * p["r1"] * (1 + 1e-9)  # r1 < r2
-    text = _one(static, "info", "TextDocument:text")
-    assert f"displacements × **{factor:g}**" in text and f"rerun-sdk {rr.__version__}" in text
+    assert f"rollers (displacements × {factor:g})" in _view_names(written[1])
     props = "__properties/calstudy"
     assert _one(static, props, "exaggeration") == factor
     assert _one(static, props, "rerun_sdk_version") == rr.__version__
@@ -178,6 +185,30 @@ def test_rerun_rrd_verify_accepts_the_file(written):
         [str(RERUN), "rrd", "verify", str(path)], capture_output=True, text=True, env={**os.environ, "CI": "1"}, timeout=120
     )
     assert out.returncode == 0, out.stderr
+
+
+def _blueprint_rows(path: Path) -> dict[str, list]:
+    """Every blueprint component: ``{column: [row values...]}``."""
+    reader = RrdReader(path)
+    (bp,) = reader.blueprints()
+    out: dict[str, list] = {}
+    for chunk in reader.store(store=bp).stream():
+        batch = chunk.to_record_batch()
+        for name in batch.schema.names:
+            out.setdefault(name, []).extend(batch.column(name).to_pylist())
+    return out
+
+
+def _view_names(path: Path) -> list[str]:
+    return [v for row in _blueprint_rows(path)["ViewBlueprint:display_name"] for v in row]
+
+
+def test_one_series_at_a_time_in_the_nip_force_and_geometry_views(written):
+    # The views of one entity of several series show one of them (the steady part of a nip force dwarfs
+    # the others' dynamic parts): a view default hides the rest, the legend shows them on a click.
+    ds, path, _, _, _ = written
+    masks = sorted(tuple(row) for row in _blueprint_rows(path)["SeriesLines:visible_series"])
+    assert masks == sorted([(True,) + (False,) * (ds.sizes["dof"] - 1), (True, False)])
 
 
 def test_blueprint_is_embedded_with_2d_and_time_series_views(written):
@@ -223,9 +254,10 @@ def test_a_simulated_trajectory_is_recorded(tmp_path):
     factor = write_recording(ds, path)
     temporal, static = _read(path)
     np.testing.assert_array_equal(_scalars(temporal, "q"), ds["q"].transpose("time", "dof").values)
+    t_ns = np.round(ds["time"].values * 1e9).astype(np.int64)
     for i, roller in enumerate(ds["roller"].values):
-        frac = ds["s_stick_fraction"].transpose("time", "roller").values[:, i]
-        np.testing.assert_array_equal(_scalars(temporal, f"regime/s_stick_fraction/{roller}")[:, 0], frac)
+        frac = ds["s_stick_fraction"].transpose("time", "roller").values[:, i : i + 1]
+        _assert_draws(temporal, f"regime/s_stick_fraction/{roller}", t_ns, frac)
     assert _one(static, "__properties/calstudy", "exaggeration") == factor
     (entry,) = RrdReader(path).recordings()
     assert entry.recording_id == recording_id(ds)
@@ -236,10 +268,10 @@ def test_stick_model_has_no_sticking_points_and_explicit_exaggeration_is_returne
     assert np.all(np.isnan(ds["s_stick_fraction"].values))
     path = tmp_path / "stick.rrd"
     assert write_recording(ds, path, exaggeration=1234.0) == 1234.0
-    temporal, static = _read(path)
+    temporal, _ = _read(path)
     assert not any(e.startswith("regime/s_stick_fraction") for e in temporal)
     assert not any(e.startswith("nip/sticking") for e in temporal)
-    assert "× **1234**" in _one(static, "info", "TextDocument:text")
+    assert "rollers (displacements × 1234)" in _view_names(path)
 
 
 def test_single_roller_recording(tmp_path):
@@ -382,6 +414,24 @@ def test_extrema_indices_keep_every_bins_minimum_and_maximum_per_column():
             assert values[kept, j].max() == values[members, j].max()
             assert values[kept, j].min() == values[members, j].min()
         assert len(kept) <= 6
+
+
+def test_runs_of_equal_values_keep_their_ends_whatever_the_blocks():
+    rng = np.random.default_rng(5)
+    values = np.repeat(rng.integers(0, 3, size=(60, 2)).astype(float), rng.integers(1, 9, size=60), axis=0)
+    t = np.arange(len(values), dtype=float)
+    once_t, once_v = recording._Runs().filter("e", t, values, final=True)
+    # independent route: a sample is dropped exactly when it equals both its neighbours
+    same = np.all(values[1:] == values[:-1], axis=1)
+    expected = np.flatnonzero(~(np.r_[False, same] & np.r_[same, False]))
+    np.testing.assert_array_equal(once_t, t[expected])
+    np.testing.assert_array_equal(once_v, values[expected])
+    assert len(once_t) < len(t)
+    for _ in range(5):  # cut into blocks (empty ones too): the same samples
+        runs, cuts = recording._Runs(), np.sort(rng.integers(0, len(t), size=8))
+        parts = [runs.filter("e", t[a:b], values[a:b], final=False) for a, b in itertools.pairwise([0, *cuts, len(t)])]
+        parts.append(runs.filter("e", t[:0], values[:0], final=True))
+        np.testing.assert_array_equal(np.concatenate([p[0] for p in parts]), once_t)
 
 
 def test_long_run_is_decimated_to_samples_holding_each_display_bins_extremes(tmp_path):

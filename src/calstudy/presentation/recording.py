@@ -19,7 +19,7 @@ so the 17–30 Hz vibrations can be followed by eye).
 
 * **rollers** — both rollers as circles at true size, their centres moved
   by the displacements *multiplied by the exaggeration factor E* stated in
-  the view's title and in the *about* panel: a drawn centre displacement of
+  the view's title and in the recording's properties: a drawn centre displacement of
   E µm is a true displacement of 1 µm. By default E draws the largest centre
   displacement of the run as 5 % of the smaller radius (rounded down to two
   digits). Grey: the steady state; thin lines: the path of each centre over
@@ -37,27 +37,30 @@ so the 17–30 Hz vibrations can be followed by eye).
 * **time series** — displacements q and velocities q̇ per degree of freedom
   (m, m/s; x along the paper's travel, each roller's y away from the paper,
   from the prestressed steady state); the generalised nip forces Q(q, q̇)
-  (N, total including the steady part; one plot per degree of freedom, so
-  the small dynamic part is visible); the regime: sticking-point position
+  (N, total including the steady part; one degree of freedom at a time, so
+  the small dynamic part is visible: the legend switches to another); the regime: sticking-point position
   s_stick/s_hat per roller (0: driven by the paper over the whole nip,
   1: drives it over the whole nip, between: sticking point inside the nip;
   absent for the sticking models) and contact (1 pressed, 0 lifted off);
-  the nip geometry h_min and s_hat.
+  the nip geometry h_min and s_hat (one at a time, as the forces).
+
+Run, integrator, time step, coordinates, exaggeration and versions: the recording's
+properties (``calstudy``; the viewer shows them when the recording is selected).
 
 What is stored, and how exactly
 -------------------------------
-Entities: ``q``, ``qdot`` (one series per degree of freedom),
-``nip_force/<dof>``, ``regime/s_stick_fraction/<roller>`` (at the times the
+Entities: ``q``, ``qdot``, ``nip_force`` (one series per degree of freedom),
+``regime/s_stick_fraction/<roller>`` (at the times the
 quantity exists only: absent while a roller is lifted off, and for the sticking
 models), ``regime/in_contact`` (where it changes, and at the end: a step line),
-``nip_geometry/h_min``, ``nip_geometry/s_hat``; 2D: ``rollers/steady`` (circles
+``nip_geometry`` (series h_min, s_hat); 2D: ``rollers/steady`` (circles
 and paper), ``rollers/circles`` (moving circles and the line of centres),
 ``rollers/orbit``, ``nip/lines`` (per frame: paper outline, roller surfaces, nip
-entry, narrowest point), ``nip/sticking``; text: ``info``; recording property
-``calstudy`` (model, case, mode, amplitude, exaggeration, thickness scale,
-rerun-sdk and calstudy versions, parameters JSON). Time series are float64
-in the dataset's SI units, bit-identical to the dataset's values at the
-dataset's times (a recording holds no NaN: ``rerun rrd compare`` of a file with
+entry, narrowest point), ``nip/sticking``; recording property
+``calstudy`` (model, case, mode, amplitude, integrator, time step, coordinates,
+exaggeration, thickness scale, rerun-sdk and calstudy versions, parameters JSON).
+Time series are float64 in the dataset's SI units, bit-identical to the dataset's
+values at the dataset's times (a recording holds no NaN: ``rerun rrd compare`` of a file with
 itself passes); times are int64 nanoseconds, ``round(t · 1e9)`` (exact to 0.5 ns);
 2D geometry is float32 (Rerun's positions). The recording id is a UUID
 derived from model, case and mode (and a non-reference ``variant``).
@@ -65,7 +68,8 @@ derived from model, case and mode (and a non-reference ``variant``).
 What a viewer needs, not every sample (the NetCDF trajectory keeps every sample):
 the time series keep, per display bin (:data:`SERIES_BINS` bins over the run),
 the samples holding each series' minimum and maximum (:func:`extrema_indices`;
-a bin of at most two samples keeps both, so short runs keep every sample); the
+a bin of at most two samples keeps both), and of a run of equal values only its
+first and last sample (:class:`_Runs`: the line drawn is the same); the
 2D views are drawn at most :data:`SCENE_RATE` times per second of simulation time,
 in chunks of at most :data:`CHUNK_ROWS` frames. ``docs/recordings.md`` says why
 (``rerun rrd verify`` took minutes on a long run: its time grows with the square
@@ -269,21 +273,9 @@ def _bounds(x_range: tuple[float, float], y_range: tuple[float, float], y_scale:
     return rrb.VisualBounds2D(x_range=list(x_range), y_range=[-y_scale * y_range[1], -y_scale * y_range[0]])
 
 
-def _about(trajectory: xr.Dataset, sc: Scene) -> str:
-    c = trajectory.calstudy
-    e, y = sc.rollers.exaggeration, sc.nip.thickness_scale
-    lines = [
-        f"# {c.model} — case {c.case}, mode {c.attr('mode')}",
-        "",
-        f"* **rollers view**: displacements × **{e:g}** (exaggeration factor; 1 µm is drawn as {e * 1e-3:.3g} mm), "
-        "radii and steady state true to scale.",
-        f"* **nip view**: true geometry, heights × **{y:g}** (thickness scale).",
-        f"* initial amplitude {c.get('amplitude', math.nan):.4g} m; integrator {c.get('integrator', '?')}, "
-        f"time step {c.get('time_step', math.nan):.4g} s",
-        f"* coordinates: {c.get('coordinates', '')}",
-        f"* rerun-sdk {rr.__version__}, calstudy {__version__}",
-    ]
-    return "\n".join(lines)
+def _only(j: int, m: int) -> list:
+    """View defaults that show series ``j`` of an entity of ``m`` series (one plot per series of one entity)."""
+    return [rr.SeriesLines.from_fields(visible_series=[i == j for i in range(m)])]
 
 
 def _blueprint(trajectory: xr.Dataset, sc: Scene) -> rrb.Blueprint:
@@ -300,24 +292,17 @@ def _blueprint(trajectory: xr.Dataset, sc: Scene) -> rrb.Blueprint:
             origin="nip",
             visual_bounds=_bounds(sc.nip.x_range, sc.nip.y_range, y),
         ),
-        rrb.TextDocumentView(name="about", origin="info"),
-        row_shares=[3, 3, 1],
     )
+    forces = ", ".join(f"Q_{d}" for d in dofs)
     series = rrb.Vertical(
         rrb.TimeSeriesView(name="displacement q (m)", origin="q"),
         rrb.TimeSeriesView(name="velocity q̇ (m/s)", origin="qdot"),
-        rrb.Grid(
-            *[rrb.TimeSeriesView(name=f"nip force Q_{d} (N)", origin=f"nip_force/{d}") for d in dofs],
-            grid_columns=2,
-            name="nip forces",
-        ),
-        rrb.Tabs(
-            rrb.TimeSeriesView(name="regime (s_stick/s_hat; contact 1, lifted off 0)", origin="regime"),
-            rrb.TimeSeriesView(name="h_min (m)", origin="nip_geometry/h_min"),
-            rrb.TimeSeriesView(name="s_hat (m)", origin="nip_geometry/s_hat"),
-            name="regime",
-        ),
-        row_shares=[2, 2, 3, 2],
+        rrb.TimeSeriesView(name=f"nip force (N): {forces}; one at a time, click the legend", origin="nip_force",
+                           defaults=_only(0, len(dofs))),
+        rrb.TimeSeriesView(name="regime (s_stick/s_hat; contact 1, lifted off 0)", origin="regime"),
+        rrb.TimeSeriesView(name="nip geometry (m): h_min, s_hat; click the legend", origin="nip_geometry",
+                           defaults=_only(0, 2)),
+        row_shares=[2, 2, 2, 2, 1],
     )
     return rrb.Blueprint(
         rrb.Horizontal(spatial, series, column_shares=[1, 1]),
@@ -379,6 +364,12 @@ class _Samples:
             s_hat=np.asarray(ds["s_hat"].values, dtype=float),
         )
 
+    @classmethod
+    def empty(cls, rollers: int) -> _Samples:
+        n = 2 * rollers
+        z = np.zeros((0, n))
+        return cls(np.zeros(0), z, z, z, np.zeros((0, rollers)), np.zeros(0, dtype=bool), np.zeros(0), np.zeros(0))
+
     def take(self, index: np.ndarray | slice) -> _Samples:
         return _Samples(**{f.name: getattr(self, f.name)[index] for f in fields(self)})
 
@@ -387,6 +378,40 @@ class _Samples:
         if a is None or len(a.t) == 0:
             return b
         return _Samples(**{f.name: np.concatenate([getattr(a, f.name), getattr(b, f.name)]) for f in fields(b)})
+
+
+class _Runs:
+    """Per entity, drop the samples inside runs of equal values: each run keeps its first and last sample.
+
+    A series is drawn as straight lines between its samples, so a sample equal to both its neighbours
+    lies on the line between them and draws nothing of its own (a sticking point that stays at the nip's
+    end holds one value for most of a run). A sample equal to the one before it may be the end of a run:
+    it is held back until the next sample (or the run's end, ``final``) decides. The result does not
+    depend on how the samples arrive in blocks.
+    """
+
+    def __init__(self) -> None:
+        self._held: dict[str, tuple[np.ndarray, np.ndarray]] = {}  # entity -> (t (1,), values (1, m)) held back
+        self._before: dict[str, np.ndarray] = {}  # entity -> values of the last sample sent
+
+    def filter(self, entity: str, t: np.ndarray, values: np.ndarray, *, final: bool) -> tuple[np.ndarray, np.ndarray]:
+        """The samples of ``t``, ``values`` ``(T, m)`` (after those held back) that are to be sent now."""
+        held = self._held.pop(entity, None)
+        if held is not None:
+            t, values = np.concatenate([held[0], t]), np.concatenate([held[1], values])
+        if len(t) == 0:
+            return t, values
+        before = self._before.get(entity)
+        previous = np.concatenate([before[None, :] if before is not None else np.full_like(values[:1], np.nan), values[:-1]])
+        same_as_previous = np.all(values == previous, axis=1)
+        same_as_next = np.r_[np.all(values[1:] == values[:-1], axis=1), False]
+        keep = ~(same_as_previous & same_as_next)
+        if same_as_previous[-1] and not final:  # the end of a run, or inside it: decided by the next sample
+            keep[-1] = False
+            self._held[entity] = (t[-1:], values[-1:])
+        if np.any(keep):
+            self._before[entity] = values[np.flatnonzero(keep)[-1]]
+        return t[keep], values[keep]
 
 
 def _time_index(t: np.ndarray) -> rr.TimeColumn:
@@ -471,6 +496,7 @@ class RecordingWriter:
         self._last_slot = -1  # frame slot of the last 2D frame
         self._orbit: list[np.ndarray] = []
         self._styled: set[str] = set()
+        self._runs = _Runs()
         self._contact_before = math.nan  # contact at the last sample logged
         self._closed = False
         self.blocks = 0
@@ -518,7 +544,7 @@ class RecordingWriter:
         bins = np.floor(joined.t / self._bin_width).astype(np.int64) if self._bin_width else np.arange(len(joined.t))
         open_from = len(bins) if last else int(np.searchsorted(bins, bins[-1]))
         done, self._pending = joined.take(slice(0, open_from)), joined.take(slice(open_from, None))
-        self._log_series(rec, done, bins[:open_from])
+        self._log_series(rec, done, bins[:open_from], final=last)
         # -- 2D views --------------------------------------------------------------------------
         index = self._next_index + np.arange(len(samples.t))
         candidates = np.flatnonzero(index % self._scene_every == 0)
@@ -539,41 +565,43 @@ class RecordingWriter:
         self.blocks += 1
         rec.flush()
 
-    def _log_series(self, rec: rr.RecordingStream, s: _Samples, bins: np.ndarray) -> None:
-        if len(s.t) == 0:
-            return
+    def _log_series(self, rec: rr.RecordingStream, s: _Samples, bins: np.ndarray, *, final: bool = False) -> None:
+        """Log the samples of complete display bins; ``final``: the run ends here (log what is held back too)."""
 
         def send(entity: str, values: np.ndarray, present: np.ndarray | None = None) -> None:
             t, b = s.t, bins
+            values = values.reshape(len(t), values.shape[1] if values.ndim == 2 else 1)
             if present is not None:
                 t, b, values = t[present], b[present], values[present]
             keep = extrema_indices(b, values)
-            _send_scalars(rec, entity, t[keep], values.reshape(len(t), -1)[keep])
+            t, values = self._runs.filter(entity, t[keep], values[keep], final=final)
+            _send_scalars(rec, entity, t, values)
 
         send("q", s.q)
         send("qdot", s.qdot)
-        for j, d in enumerate(_DOFS[len(self._layout.names)]):
-            send(f"nip_force/{d}", s.nip_force[:, j : j + 1])
+        send("nip_force", s.nip_force)
         # s_stick/s_hat exists only while the roller touches the paper (NaN in the dataset otherwise, and
         # always for the sticking models): logged per roller at those times only, so that a recording holds
         # no NaN (`rerun rrd compare` counts NaN != NaN as a difference, even against the same file).
         for i, r in enumerate(self._layout.names):
             present = np.isfinite(s.s_stick_fraction[:, i])
-            if not np.any(present):
-                continue
             entity = f"regime/s_stick_fraction/{r}"
+            if not np.any(present):
+                if final:
+                    send(entity, s.s_stick_fraction[:, i : i + 1], present)  # what a run of equal values held back
+                continue
             if entity not in self._styled:
                 _series_style(rec, entity, [f"s_stick/s_hat {r}"], [_ROLLER_COLOURS[r]])
                 self._styled.add(entity)
             send(entity, s.s_stick_fraction[:, i : i + 1], present)
         # contact is a step signal (drawn StepAfter): logged where it changes and at each block's end, which is exact
-        contact = s.in_contact.astype(np.float64)
-        changed = contact != np.r_[self._contact_before, contact[:-1]]
-        changed[-1] = True
-        self._contact_before = float(contact[-1])
-        _send_scalars(rec, "regime/in_contact", s.t[changed], contact[changed][:, None])
-        send("nip_geometry/h_min", s.h_min[:, None])
-        send("nip_geometry/s_hat", s.s_hat[:, None])
+        if len(s.t):
+            contact = s.in_contact.astype(np.float64)
+            changed = contact != np.r_[self._contact_before, contact[:-1]]
+            changed[-1] = True
+            self._contact_before = float(contact[-1])
+            _send_scalars(rec, "regime/in_contact", s.t[changed], contact[changed][:, None])
+        send("nip_geometry", np.column_stack([s.h_min, s.s_hat]))
 
     def close(self) -> None:
         """Log the open display bin and the orbit, flush, write the footer and disconnect."""
@@ -584,10 +612,10 @@ class RecordingWriter:
         if rec is None:
             return
         try:
-            if self._pending is not None and len(self._pending.t):
-                b = np.floor(self._pending.t / self._bin_width).astype(np.int64) if self._bin_width else None
-                self._log_series(rec, self._pending, b if b is not None else np.arange(len(self._pending.t)))
-                self._pending = None
+            pending = self._pending if self._pending is not None else _Samples.empty(len(self._layout.names))
+            b = np.floor(pending.t / self._bin_width).astype(np.int64) if self._bin_width else np.arange(len(pending.t))
+            self._log_series(rec, pending, b, final=True)  # the open display bin and what runs held back
+            self._pending = None
             if self._orbit:
                 centres = np.concatenate(self._orbit)
                 k = centres.shape[1]
@@ -626,7 +654,6 @@ def _log_static(rec: rr.RecordingStream, trajectory: xr.Dataset, sc: Scene) -> N
     dofs = [str(d) for d in trajectory["dof"].values]
     rollers = [str(r) for r in trajectory["roller"].values]
     k = len(rollers)
-    rec.log("info", rr.TextDocument(_about(trajectory, sc), media_type=rr.MediaType.MARKDOWN), static=True)
     c = trajectory.calstudy
     rec.send_property(
         "calstudy",
@@ -635,6 +662,9 @@ def _log_static(rec: rr.RecordingStream, trajectory: xr.Dataset, sc: Scene) -> N
             case=c.case,
             mode=c.attr("mode"),
             amplitude=c.get("amplitude", math.nan),
+            integrator=str(c.get("integrator", "")),
+            time_step=float(c.get("time_step", math.nan)),
+            coordinates=str(c.get("coordinates", "")),
             exaggeration=float(sc.rollers.exaggeration),
             thickness_scale=float(sc.nip.thickness_scale),
             rerun_sdk_version=rr.__version__,
@@ -647,13 +677,11 @@ def _log_static(rec: rr.RecordingStream, trajectory: xr.Dataset, sc: Scene) -> N
     minmax = rr.components.AggregationPolicy.MinMax
     for var, prefix in (("q", ""), ("qdot", "d/dt ")):
         _series_style(rec, var, [f"{prefix}{d}" for d in dofs], [_DOF_COLOURS[d] for d in dofs], aggregation_policy=minmax)
-    for d in dofs:
-        _series_style(rec, f"nip_force/{d}", [f"Q_{d}"], [_DOF_COLOURS[d]], aggregation_policy=minmax)
+    _series_style(rec, "nip_force", [f"Q_{d}" for d in dofs], [_DOF_COLOURS[d] for d in dofs], aggregation_policy=minmax)
     # (s_stick/s_hat: styled with its first value, RecordingWriter._log_series)
     step = rr.components.InterpolationMode.StepAfter
     _series_style(rec, "regime/in_contact", ["in contact"], [(0, 0, 0)], interpolation_mode=step)
-    _series_style(rec, "nip_geometry/h_min", ["h_min"], [_NIP])
-    _series_style(rec, "nip_geometry/s_hat", ["s_hat"], [_NIP])
+    _series_style(rec, "nip_geometry", ["h_min", "s_hat"], [_NIP, _NIP])
 
     # rollers view: steady circles and the paper (static); moving circles with the line of centres (styles)
     rv = sc.rollers

@@ -45,8 +45,6 @@ from matplotlib.transforms import blended_transform_factory
 
 import calstudy.data  # noqa: F401  (registers ds.calstudy)
 from calstudy.presentation import style
-from calstudy.studies.scan import SCAN_CLASSES, scan_classes
-from calstudy.text.summaries import failed_criteria
 
 __all__ = [
     "LOG_FLOOR",
@@ -117,6 +115,8 @@ class VerificationRows:
         s_lin, s_nl = _col(table, "growth_rate_linear"), _col(table, "growth_rate_nonlinear")
         u = _col(table, "growth_rate_uncertainty")
         absolute = _col(table, "growth_rate_judged_absolutely", int).astype(bool)
+        from calstudy.text.summaries import failed_criteria  # here: the envelope figures need none of its imports
+
         failed = [failed_criteria(table, i) for i in range(n)]
         order = list(dict.fromkeys(models))
         tolerances = table.calstudy.tolerances
@@ -492,6 +492,8 @@ def _scan_valid(ds: xr.Dataset) -> np.ndarray | None:
 
 def _scatter_classes(ax: Any, x: np.ndarray, y: np.ndarray, classes: np.ndarray, valid: np.ndarray | None = None) -> None:
     """Samples by class; with ``valid``, the unstable classes split: filled where every premise holds, hollow where one fails."""
+    from calstudy.studies.scan import SCAN_CLASSES  # here: the envelope figures need none of its imports (scipy)
+
     for name in SCAN_CLASSES:  # stable and marginal first, the growing classes on top
         sel = classes == name
         if not sel.any():
@@ -537,6 +539,8 @@ def scan_parameter_panel(ax: Any, ds: xr.Dataset) -> None:
     (:func:`calstudy.studies.scan.scan_classes`); with the scan's ``valid``, unstable
     samples are filled where every premise holds and hollow where one fails.
     """
+    from calstudy.studies.scan import scan_classes
+
     classes = scan_classes(ds)
     if all(key in ds for key in ("omega1", "omega2", "kby")):
         x = np.asarray(ds["omega1"].values, float) / np.asarray(ds["omega2"].values, float)
@@ -562,6 +566,8 @@ def scan_slip_panel(ax: Any, ds: xr.Dataset) -> None:
 
     The title counts flutter among same-sign and opposite-sign samples.
     """
+    from calstudy.studies.scan import scan_classes
+
     classes = scan_classes(ds)
     s1, s2 = np.asarray(ds["slip1"].values, float), np.asarray(ds["slip2"].values, float)
     _scatter_classes(ax, s1, s2, classes, _scan_valid(ds))

@@ -660,7 +660,7 @@ def stability_map_panel(ax: Any, ds: xr.Dataset, *, colorbar: bool = True) -> No
     handles: list[Any] = []
     mask = valid_mask(ds, [a0, a1])
     if mask is not None and not mask.all():
-        # a few rectangles that cover the cells, not one polygon per cell (3600 of a 71 x 51 map took ~1 s a draw)
+        # a few rectangles that cover the cells, not one polygon per cell (thousands on a fine map, slow to draw)
         blocks = _cell_rectangles(~mask)
         cells = [[(ex[a], ey[c]), (ex[b + 1], ey[c]), (ex[b + 1], ey[d + 1]), (ex[a], ey[d + 1])] for a, b, c, d in blocks]
         ax.add_collection(PolyCollection(cells, gid="invalid", rasterized=dense, **style.INVALID_HATCH), autolim=False)
@@ -711,7 +711,7 @@ def stability_map_panel(ax: Any, ds: xr.Dataset, *, colorbar: bool = True) -> No
     if mask is not None and mask.all():
         handles.append(Patch(facecolor="none", edgecolor="none", label="every premise holds in the map"))
     # below the axes, never over the map: loc="best" tests every vertex of every hatched cell at every draw
-    # (3600 cells: ~1 s a draw, six draws per PNG + SVG; 10⁶ of a dense map: minutes)
+    # (thousands of cells on a fine map, at each of the draws a PNG and an SVG make)
     ax.legend(handles=handles, fontsize=style.LEGEND_SIZE, framealpha=style.LEGEND_FRAME_ALPHA, **MAP_LEGEND)
     if logx:
         ax.set_xscale("log")

@@ -36,7 +36,7 @@ def run(*, kind: str, linear: str, png: str, vector: str, side_panel_above_hz: f
         source = f"{linear} (config_sha256 {ds.attrs.get('config_sha256', '?')})"
     write_figure(png, fig, fmt="png", metadata={"Software": f"calstudy {__version__}", "Source": source})
     # the SVG keeps the layout the PNG's draw made: no layout engine, so savefig neither solves the constrained
-    # layout again nor makes the extra draw it needs for that (together about half of the SVG's time)
+    # layout again nor makes the extra draw it needs for that
     fig.set_layout_engine(None)
     write_figure(vector, fig, fmt="svg", metadata={"Creator": f"calstudy {__version__}", "Description": source})
     print(f"{png}, {vector}: {kind} from {linear}")

@@ -89,7 +89,7 @@ def _plan(model: str, cases: Mapping[str, Mapping[str, float]], periods: int) ->
 
 def _write_trajectories(trajectories: Sequence[xr.Dataset], out_dir: Path, recordings: bool, provenance: Provenance) -> None:
     out_dir.mkdir(parents=True, exist_ok=True)
-    if recordings and trajectories:  # rerun is imported only by a job that writes recordings (~0.5 s)
+    if recordings and trajectories:  # rerun is imported only by a job that writes recordings
         from calstudy.presentation.recording import write_recording
     for ds in trajectories:
         name = ds.attrs["run_id"]

@@ -18,14 +18,21 @@
     ``B ż = A0 z + A1 z(t - τ)`` (bearings undelayed, the nip's Jacobians delayed): the roots of
     ``det Δ(λ) = 0``, ``Δ(λ) = λ B - A0 - e^{-λτ} A1``, continued from the quasi-stationary
     eigenvalues (``τ = 0``) by Newton's method on ``det Δ`` (step ``-1/tr(Δ⁻¹ Δ')``) along a
-    homotopy ``τ_k = k τ/K``. The eigenvectors are the null vectors of ``Δ(λ)``; the left ones
-    are scaled so that ``yᴴ Δ'(λ) x = 1`` (``Δ' = B + τ e^{-λτ} A1``, which is ``B`` at ``τ = 0``),
-    and ``κ = ‖y‖ ‖x‖ / |yᴴ Δ' x|`` is the condition number of a simple root of the nonlinear
-    eigenproblem. A delay equation has infinitely many roots: the continued ones are those that
-    exist at ``τ = 0``; :func:`delay_collocation_eigenvalues` (Chebyshev collocation of the
-    infinitesimal generator, an independent route) finds the rightmost roots of all, and the
-    route records in :attr:`DelayEigenanalysis.untracked_growth_rate` the largest ``Re λ`` of
-    the collocation roots that are not continued ones (polished by Newton).
+    homotopy ``τ_k = k τ/K``. ``det Δ = λ^{k-n} det P`` with the ``n × n`` quasi-polynomial matrix
+    ``P(λ) = λ² M + λ (D_b - e^{-λτ} J_q̇) + K_b - e^{-λτ} J_q``; the fast route iterates on it, by
+    Gaussian elimination vectorised over every root of every point. The eigenvectors are the null
+    vectors of ``Δ(λ)``; the left ones are scaled so that ``yᴴ Δ'(λ) x = 1`` (``Δ' = B + τ e^{-λτ} A1``,
+    which is ``B`` at ``τ = 0``), and ``κ = ‖y‖ ‖x‖ / |yᴴ Δ' x|`` is the condition number of a simple
+    root of the nonlinear eigenproblem. A delay equation has infinitely many roots: the continued
+    ones are those that exist at ``τ = 0``. The roots the continuation misses are screened for at
+    every point: :func:`root_count` counts *all* roots with ``Re λ > s`` (argument principle; a bound
+    confines them to a disc), ``s`` left of the continued roots (``untracked_bound``); where the
+    count equals the continued roots right of ``s`` none is missed there, elsewhere
+    :func:`delay_collocation_eigenvalues` (Chebyshev collocation of the infinitesimal generator, an
+    independent route) runs and the route records in :attr:`DelayEigenanalysis.untracked_growth_rate`
+    the largest ``Re λ`` of the collocation roots that are not continued ones (polished by Newton).
+    :func:`delay_eigenanalysis_reference` is the route before (collocation at every point), kept as
+    the reference (``docs/variants-dynamic.md``: the two agree to round-off).
 
 Both routes differentiate the nip forces with :func:`calstudy.numerics.linearization.nip_jacobians`
 (the edge handling at a sticking point inside the nip included).
@@ -215,11 +222,18 @@ class DelayEigenanalysis(Eigenanalysis):
     quasi_stationary
         The eigenvalues at ``τ = 0`` each root was continued from (same order).
     untracked_growth_rate
-        Largest ``Re λ`` among the collocation route's roots that are not continued ones
-        (``-inf``: none found in the resolved part of the spectrum); a value above the largest
-        growth rate of :attr:`eigenvalues` means the least stable root is one of those.
+        Largest ``Re λ`` among the collocation route's roots that are not continued ones, where the
+        collocation ran (the points ``untracked_bound`` is NaN); ``-inf``: none found there in the
+        resolved part of the spectrum, or (``untracked_bound`` finite) no root other than the continued
+        ones has ``Re λ > untracked_bound``. A value above the largest growth rate of
+        :attr:`eigenvalues` means the least stable root is one of those.
     untracked_eigenvalue
         That root (Newton-polished), ``nan`` if none.
+    untracked_bound
+        ``s``: the argument principle (:func:`root_count`) proved that the continued roots are all the
+        roots with ``Re λ > s`` (``s`` lies left of the least stable continued root and, down to
+        ``-SCREEN_DEPTH/τ``, of every one: :func:`_screening_line`);
+        NaN where it did not (then the collocation ran) and in the reference route, ``-inf`` at ``τ = 0``.
     bearing_stiffness, bearing_damping
         ``K_b``, ``D_b`` (the undelayed part; ``system`` holds the quasi-stationary matrices).
     """
@@ -348,6 +362,8 @@ def delay_eigenanalysis_reference(
     untracked_lam = np.full(ds.tau.shape, np.nan, dtype=complex)
     if np.any(tau > 0):
         for idx in np.ndindex(ds.tau.shape):
+            if not tau[idx] > 0:  # no delay: no other roots (the route before divided by zero here)
+                continue
             extra = _untracked(ds, idx, lam[idx], collocation_nodes)
             if extra is not None:
                 untracked[idx], untracked_lam[idx] = extra.real, extra

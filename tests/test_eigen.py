@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+import scipy.linalg
 
 from calstudy.numerics.eigen import eigenanalysis
 from calstudy.numerics.linearization import linearize
@@ -268,3 +269,24 @@ def test_singular_right_vectors_are_handed_over(monkeypatch) -> None:
     monkeypatch.setattr(np.linalg, "inv", inv)
     np.testing.assert_array_equal(got.pencil_points, [False, True, False])
     _assert_same_analysis(got, eigenanalysis(system, method="pencil"), 1e-10)
+
+
+def test_batched_ggev_equals_scipy_eig_pencil_by_pencil() -> None:
+    """The pencil route's LAPACK loop against scipy.linalg.eig: eigenvalues bit for bit, vectors to rounding."""
+    from calstudy.numerics.eigen import _ggev
+
+    rng = np.random.default_rng(3)
+    a = rng.standard_normal((7, 6, 6))
+    a[0] = np.diag([3.0, -1.0, 2.0, 0.5, -4.0, 1.5])  # a real spectrum: no complex pairs
+    b = np.eye(6) + 0.1 * rng.standard_normal((7, 6, 6))
+    lam, left, right = _ggev(a.reshape(7, 1, 6, 6), b.reshape(7, 1, 6, 6))
+    assert lam.shape == (7, 1, 6) and left.shape == right.shape == (7, 1, 6, 6)
+    assert np.any(lam.imag != 0)
+    for k in range(7):
+        ref_lam, ref_left, ref_right = scipy.linalg.eig(a[k], b[k], left=True, right=True)
+        assert np.array_equal(lam[k, 0], ref_lam)
+        np.testing.assert_allclose(right[k, 0], ref_right, rtol=0, atol=1e-14)
+        np.testing.assert_allclose(left[k, 0], ref_left, rtol=0, atol=1e-14)
+    a[3, 1, 2] = np.nan
+    with pytest.raises(ValueError, match="infs or NaNs"):
+        _ggev(a, b)

@@ -10,7 +10,8 @@ right and left eigenvectors (``method``):
   the right-vector matrix (its rows ``uᵀ`` satisfy ``uᵀ C = λ uᵀ``, so ``yᴴ = uᵀ B⁻¹``, and
   ``yᴴ B x = uᵀ x = 1``). Only ``M`` (``n × n``) is solved for.
 * ``"pencil"``, the reference: the scaled generalised problem with LAPACK ``ggev`` through
-  :func:`scipy.linalg.eig` (no inverse of ``M``).
+  :func:`scipy.linalg.eig` (no inverse of ``M``; a stack of pencils by :func:`_ggev`, the same LAPACK call
+  per pencil).
 
 ``"auto"`` (the default) takes the standard route and hands a point over to the pencil route
 where the standard route's condition numbers say it is not accurate enough: where the largest
@@ -267,6 +268,62 @@ def _scaling(system: LinearSystem) -> tuple[np.ndarray, np.ndarray]:
     return row, col
 
 
+def _ggev(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``scipy.linalg.eig(a, b, left=True, right=True)`` of a stack of real pencils ``(..., m, m)``, one ``ggev`` call each.
+
+    The same LAPACK call per pencil (``dggev``, the same work-space size, inputs copied) without
+    :func:`scipy.linalg.eig`'s per-pencil checks, work-space query and column loop: the eigenvalues
+    ``(αr + i αi)/β`` equal scipy's bit for bit; the vectors are made complex from LAPACK's real pairs
+    as there and normalised to unit 2-norm per column by numpy (scipy uses BLAS ``nrm2``: equal to
+    rounding; :func:`_pencil_route` normalises them again).
+
+    Raises
+    ------
+    ValueError
+        ``a`` or ``b`` holds infs or NaNs (as :func:`scipy.linalg.eig`).
+    numpy.linalg.LinAlgError
+        ``ggev`` fails for a pencil.
+    """
+    m = a.shape[-1]
+    shape = np.broadcast_shapes(a.shape, b.shape)[:-2]
+    a_f = np.broadcast_to(np.asarray(a, float), (*shape, m, m)).reshape(-1, m, m)
+    b_f = np.broadcast_to(np.asarray(b, float), (*shape, m, m)).reshape(-1, m, m)
+    if not (np.all(np.isfinite(a_f)) and np.all(np.isfinite(b_f))):
+        raise ValueError("array must not contain infs or NaNs")
+    points = a_f.shape[0]
+    alpha_r, alpha_i, beta = np.empty((points, m)), np.empty((points, m)), np.empty((points, m))
+    vl, vr = np.empty((points, m, m)), np.empty((points, m, m))
+    if points:
+        (ggev,) = scipy.linalg.get_lapack_funcs(("ggev",), (a_f[0], b_f[0]))
+        lwork = int(ggev(a_f[0], b_f[0], lwork=-1)[-2][0].real)
+        for k in range(points):
+            alpha_r[k], alpha_i[k], beta[k], vl[k], vr[k], _, info = ggev(a_f[k], b_f[k], 1, 1, lwork, 0, 0)
+            if info != 0:
+                raise np.linalg.LinAlgError(f"generalized eig algorithm (ggev) failed for pencil {k}: info = {info}")
+    alpha = alpha_r + np.array(1j, dtype="F") * alpha_i  # as scipy: exact
+    lam = np.empty_like(alpha)
+    alpha_zero, beta_zero = alpha == 0, beta == 0
+    lam[~beta_zero] = alpha[~beta_zero] / beta[~beta_zero]
+    lam[~alpha_zero & beta_zero] = np.inf
+    lam[alpha_zero & beta_zero] = complex(np.nan, np.nan)
+    # a complex pair's vectors: columns j (real part) and j + 1 (imaginary part) of LAPACK's real output
+    first = lam.imag > 0
+    first[:, :-1] |= lam.imag[:, 1:] < 0  # scipy's workaround for LAPACK (its ticket #709)
+    chained = np.any(first[:, :-1] & first[:, 1:], axis=-1)  # two "first" columns in a row: scipy's order matters
+    k, j = np.nonzero(first & ~chained[:, None])
+    vectors = []
+    for v_real in (vl, vr):
+        v = v_real.astype(complex)
+        v.imag[k, :, j] = v_real[k, :, j + 1]
+        v[k, :, j + 1] = np.conj(v[k, :, j])
+        for kc in np.flatnonzero(chained):  # column by column, in order, as scipy
+            for jc in np.flatnonzero(first[kc]):
+                v.imag[kc, :, jc] = v_real[kc, :, jc + 1]
+                v[kc, :, jc + 1] = np.conj(v[kc, :, jc])
+        vectors.append(v / np.linalg.norm(v, axis=-2, keepdims=True))
+    return lam.reshape(*shape, m), vectors[0].reshape(*shape, m, m), vectors[1].reshape(*shape, m, m)
+
+
 def _pencil_route(system: LinearSystem) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Ordered eigenvalues, normalised right and left vectors and condition numbers by LAPACK ``ggev``.
 
@@ -277,7 +334,7 @@ def _pencil_route(system: LinearSystem) -> tuple[np.ndarray, np.ndarray, np.ndar
     row, col = _scaling(system)
     a_s = row[..., :, None] * a * col[..., None, :]
     b_s = row[..., :, None] * b * col[..., None, :]
-    lam, left, right = scipy.linalg.eig(a_s, b_s, left=True, right=True)
+    lam, left, right = _ggev(a_s, b_s) if a_s.ndim > 2 else scipy.linalg.eig(a_s, b_s, left=True, right=True)
     right = col[..., :, None] * right
     left = row[..., :, None] * left
     order = ordered_eigenvalues(lam)

@@ -384,9 +384,10 @@ def delay_eigenanalysis_reference(
 
 # -- the fast route: the quasi-polynomial det P(λ) by batched elimination, screening by the argument principle ---------
 
-#: Relative Newton step below which an intermediate homotopy step counts as converged (the last step uses
-#: :data:`NEWTON_TOLERANCE`): the intermediate roots only have to stay on their path.
-HOMOTOPY_TOLERANCE = 1e-6
+#: Relative Newton step after which an intermediate homotopy step counts as converged (the last step uses
+#: :data:`NEWTON_TOLERANCE`): the intermediate roots only have to stay on their path, and Newton's error
+#: after a step of relative size ``δ`` is of order ``δ² |λ|/d`` (``d``: distance to the nearest other root).
+HOMOTOPY_TOLERANCE = 1e-3
 #: The screening line lies this fraction of the smallest tracked ``|λ|`` left of the leftmost tracked root.
 SCREEN_MARGIN = 0.1
 #: ... and no further left than ``-SCREEN_DEPTH/τ`` (where ``|e^{-λτ}| ≤ e^{SCREEN_DEPTH}`` keeps the bound small).
@@ -434,14 +435,15 @@ class _Mechanical:
         return cls(flat(ds.B)[:, k:, k:], -a0[:, k:, k:], kb, a1[:, k:, k:], jq, ds.tau.reshape(pts), n - k)
 
     def log_derivative(self, point: np.ndarray, lam: np.ndarray, tau: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
-        """``det P(λ) λ^{k-n}`` (``= det Δ`` up to a constant) and ``d/dλ log det Δ`` at ``lam`` (flat, of ``point``)."""
+        """``det P(λ) λ^{k-n}`` (``= det Δ``) and ``d/dλ log det Δ`` at ``lam`` (flat, entry ``i`` of point ``point[i]``)."""
         tau = self.tau[point] if tau is None else tau
         lam = np.asarray(lam, complex)
         e = np.exp(-lam * tau)[:, None, None]
         x = lam[:, None, None]
-        damping = self.D[point] - e * self.Jd[point]
-        p = x * x * self.M[point] + x * damping + self.K[point] - e * self.J[point]
-        dp = 2.0 * x * self.M[point] + damping + tau[:, None, None] * e * (x * self.Jd[point] + self.J[point])
+        m, d, jd, j = self.M[point], self.D[point], self.Jd[point], self.J[point]
+        lagged = j + x * jd  # J_q + λ J_q̇
+        p = self.K[point] + x * (d + x * m) - e * lagged
+        dp = d + 2.0 * x * m - e * jd + (tau[:, None, None] * e) * lagged
         det, trace = _det_and_trace(p, dp)
         if self.deficit:
             with np.errstate(divide="ignore", invalid="ignore"):
@@ -509,7 +511,7 @@ def _homotopy(ds: DelaySystem, lam0: np.ndarray) -> np.ndarray:
     The reference route (:func:`delay_eigenanalysis_reference`) takes the largest ``K_j`` of the whole
     batch for every root; here each root takes its own (the step rule applied to the root it moves),
     with a secant predictor, intermediate steps converged to :data:`HOMOTOPY_TOLERANCE` (they only have
-    to stay on the path: after a Newton step below it the error is of its square) and the last step to
+    to stay on the path: after a Newton step below it the error is of order its square) and the last step to
     :data:`NEWTON_TOLERANCE`. A root whose Newton iteration fails leaves the real axis as in the
     reference (a real root meeting another one); ``RuntimeError`` if it fails again.
     """

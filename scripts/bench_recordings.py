@@ -14,8 +14,10 @@ What it prints:
    each written with :func:`calstudy.presentation.recording.write_recording`: samples, file size, write time,
    verify time.
 3. **study** (``--results DIR``) — every ``DIR/trajectories/**/*.nc`` rewritten as the pipeline writes it
-   (``scene_every=4`` for the ``beyond_*`` runs) into a scratch folder: count, total size, total of the
-   reference runs only, the largest file and the slowest verify.
+   (``scene_every=4`` for the ``beyond_*`` runs) into a scratch folder (``DIR`` is only read): count, total size,
+   total of the reference runs only, the largest file, the slowest verify, the write time per recording, where
+   the bytes go (:func:`parts`: blueprint, footer, static, time series, 2D) and the size of a recording of a
+   2-sample run (the cost of a file before any data).
 4. **streaming** — ``python -m calstudy.cli_simulate`` in a subprocess: time from the process start until the
    file holds its first data, and the blocks/s it reports.
 
@@ -26,6 +28,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import struct
 import subprocess
 import sys
 import tempfile
@@ -34,6 +37,7 @@ import warnings
 from pathlib import Path
 
 import numpy as np
+import pyarrow as pa
 import rerun as rr
 import xarray as xr
 
@@ -53,6 +57,106 @@ def verify_seconds(path: Path) -> float:
     started = time.perf_counter()
     subprocess.run([str(RERUN), "rrd", "verify", str(path)], check=True, capture_output=True, env=ENV)
     return time.perf_counter() - started
+
+
+def _varint(b: bytes, i: int) -> tuple[int, int]:
+    value = shift = 0
+    while True:
+        c = b[i]
+        i += 1
+        value |= (c & 0x7F) << shift
+        shift += 7
+        if c < 0x80:
+            return value, i
+
+
+def _fields(b: bytes) -> list[tuple[int, int | bytes]]:
+    """Top-level fields of a protobuf message (number, value)."""
+    i, out = 0, []
+    while i < len(b):
+        key, i = _varint(b, i)
+        number, wire = key >> 3, key & 7
+        if wire == 0:
+            value, i = _varint(b, i)
+        elif wire == 2:
+            n, i = _varint(b, i)
+            value, i = b[i : i + n], i + n
+        else:
+            size = {1: 8, 5: 4}[wire]
+            value, i = b[i : i + size], i + size
+        out.append((number, value))
+    return out
+
+
+def _lz4_block(src: bytes) -> bytes:
+    """Decompress one LZ4 block (the RRD payload compression)."""
+    dst, i = bytearray(), 0
+    while i < len(src):
+        token = src[i]
+        i += 1
+        for shift, is_literal in ((4, True), (0, False)):
+            n = (token >> shift) & 15
+            if n == 15:
+                while True:
+                    c = src[i]
+                    i += 1
+                    n += c
+                    if c != 255:
+                        break
+            if is_literal:
+                dst += src[i : i + n]
+                i += n
+                if i >= len(src):
+                    return bytes(dst)
+                offset = src[i] | src[i + 1] << 8
+                i += 2
+            else:
+                start = len(dst) - offset
+                for k in range(n + 4):
+                    dst.append(dst[start + k])
+    return bytes(dst)
+
+
+def parts(path: Path) -> dict[str, int]:
+    """Bytes of an ``.rrd`` file by part: blueprint (chunks and footer), recording footer, static, series, 2D, other.
+
+    Reads the RRD v2 framing (a 12-byte header, then messages of kind, length, protobuf payload; kind 2
+    carries a chunk, kind 0 the footer with each store's schema and manifest). A chunk's entity path is in
+    its Arrow schema.
+    """
+    data = path.read_bytes()
+    out = dict.fromkeys(("blueprint", "footer", "static", "series", "2D", "other"), 0)
+    i = 12
+    while i < len(data):
+        kind, n = struct.unpack_from("<QQ", data, i)
+        payload = data[i + 16 : i + 16 + n]
+        i += 16 + n
+        if kind == 0:
+            for number, store in _fields(payload):
+                if number == 1:  # one store's schema and manifest
+                    blueprint = dict(_fields(dict(_fields(store))[1])).get(1) == 2
+                    out["blueprint" if blueprint else "footer"] += len(store)
+            out["other"] += n + 16 - sum(len(v) for f, v in _fields(payload) if f == 1)
+            out["other"] += len(data) - i
+            break
+        if kind != 2:
+            out["other"] += n + 16
+            continue
+        msg = dict(_fields(payload))
+        if dict(_fields(msg[1])).get(1) == 2:
+            out["blueprint"] += n + 16
+            continue
+        body = msg[5] if msg.get(2) != 2 else _lz4_block(msg[5])
+        schema = pa.ipc.open_stream(body).schema
+        meta = {k.decode(): v.decode() for k, v in (schema.metadata or {}).items()}
+        entity = meta.get("rerun:entity_path", "")
+        if "sim_time" not in schema.names:
+            out["static"] += n + 16
+        elif entity.startswith(("/rollers", "/nip/")):
+            out["2D"] += n + 16
+        else:
+            out["series"] += n + 16
+    return out
 
 
 def _data(kind: str, rng: np.random.Generator, n: int) -> np.ndarray:
@@ -120,27 +224,39 @@ def bench_runs(folder: Path) -> None:
 
 
 def bench_study(results: Path, folder: Path) -> None:
-    print(f"== study: every trajectory under {results / 'trajectories'} rewritten ==")
+    print(f"== study: every trajectory under {results / 'trajectories'} rewritten into a scratch folder ==")
     total = reference = 0
     largest = (0, "")
     slowest = (0.0, "")
+    writes: list[float] = []
+    by_part: dict[str, int] = {}
     ncs = sorted((results / "trajectories").rglob("*.nc"))
     started = time.perf_counter()
     for nc in ncs:
         ds = xr.load_dataset(nc)
         path = folder / "study" / nc.parent.name / nc.with_suffix(".rrd").name
+        began = time.perf_counter()
         write_recording(ds, path, scene_every=4 if nc.parent.name.startswith("beyond") else 1)
+        writes.append(time.perf_counter() - began)
         size = path.stat().st_size
         total += size
         reference += size if ds.attrs.get("variant", "reference") == "reference" else 0
         largest = max(largest, (size, nc.name))
         slowest = max(slowest, (verify_seconds(path), nc.name))
+        for key, value in parts(path).items():
+            by_part[key] = by_part.get(key, 0) + value
     old = sum(p.stat().st_size for p in (results / "trajectories").rglob("*.rrd"))
     print(f"recordings: {len(ncs)} (written and verified in {time.perf_counter() - started:.0f} s)")
     print(f"total: {total / 1e6:.1f} MB (the .rrd files now in {results}: {old / 1e6:.1f} MB)")
     print(f"reference runs only: {reference / 1e6:.1f} MB")
     print(f"largest: {largest[0] / 1e6:.2f} MB ({largest[1]})")
     print(f"slowest rrd verify: {slowest[0]:.2f} s ({slowest[1]})")
+    print(f"write time per recording: median {np.median(writes):.3f} s, largest {max(writes):.3f} s, total {sum(writes):.1f} s")
+    print("bytes by part: " + ", ".join(f"{k} {v / 1e6:.1f} MB" for k, v in by_part.items()))
+    if ncs:
+        empty = folder / "two-samples.rrd"
+        write_recording(xr.load_dataset(ncs[0]).isel(time=slice(0, 2)), empty)
+        print(f"a 2-sample run of {ncs[0].name}: {empty.stat().st_size} bytes ({parts(empty)})")
 
 
 def bench_streaming(folder: Path) -> None:

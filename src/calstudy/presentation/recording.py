@@ -305,7 +305,7 @@ def _blueprint(trajectory: xr.Dataset, sc: Scene) -> rrb.Blueprint:
         row_shares=[2, 2, 2, 2, 1],
     )
     return rrb.Blueprint(
-        rrb.Horizontal(spatial, series, column_shares=[1, 1]),
+        rrb.Horizontal(spatial, series),  # equal columns: the default, no shares stored
         rrb.TimePanel(timeline=TIMELINE, playback_speed=PLAYBACK_SPEED),
         collapse_panels=False,
     )

@@ -171,13 +171,16 @@ def test_compiled_vector_pass_equals_the_numpy_one(monkeypatch: pytest.MonkeyPat
     compiled_finish = eigen._finish_compiled
     monkeypatch.setattr(eigen, "_finish_compiled", lambda *a: calls.append(1) or compiled_finish(*a))
     assert eigenanalysis(system).eigenvalues.shape == (30, 8) and not calls  # the numpy pass
+    block = eigenanalysis(system, batch_points=-(-eigen.COMPILED_FINISH_MIN_SIZE // 64))  # a block of a large grid
+    assert calls == [1]
     monkeypatch.setattr(eigen, "COMPILED_FINISH_MIN_SIZE", 30 * 8 * 8)
     compiled = eigenanalysis(system)
-    assert calls == [1]  # the compiled pass from this batch size on
+    assert calls == [1, 1]  # the compiled pass from this batch size on
     with use_kernels(False):
         plain = eigenanalysis(system)
-    assert calls == [1]
+    assert calls == [1, 1]
     _assert_same_analysis(compiled, plain, 1e-12)
+    _assert_same_analysis(block, compiled, 0.0)
     _assert_same_analysis(plain_small, plain, 0.0)
 
 

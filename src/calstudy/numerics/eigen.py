@@ -365,7 +365,9 @@ def _pairs(z: np.ndarray) -> np.ndarray:
     return z.view(float).reshape(*z.shape, 2)
 
 
-def _standard_route(system: LinearSystem) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+def _standard_route(
+    system: LinearSystem, batch_points: int | None = None
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """As :func:`_pencil_route` by the standard problem of ``C' = R⁻¹ B⁻¹ A R``, and the largest ``κ'`` per point.
 
     ``R = diag(1, ω)`` of :func:`_scaling`: ``C' = [[0, ω I], [-M⁻¹ (K + N)/ω, -M⁻¹ D]]``. LAPACK
@@ -404,7 +406,8 @@ def _standard_route(system: LinearSystem) -> tuple[np.ndarray, np.ndarray, np.nd
                 pass
     order = ordered_eigenvalues(lam)
     w = omega[..., 0, 0]
-    if diagonal and shape and kernels.enabled() and lam.size * lam.shape[-1] >= COMPILED_FINISH_MIN_SIZE:
+    points = lam.size // lam.shape[-1] if batch_points is None else batch_points
+    if diagonal and shape and kernels.enabled() and points * lam.shape[-1] ** 2 >= COMPILED_FINISH_MIN_SIZE:
         return _finish_compiled(lam, vec, inv, order, w, m_diag)
     return _finish_numpy(lam, vec, inv, order, w, mass, m_diag if diagonal else None)
 
@@ -560,11 +563,14 @@ def _finish_compiled(
     )
 
 
-def eigenanalysis(system: LinearSystem, *, method: str = "auto") -> Eigenanalysis:
+def eigenanalysis(system: LinearSystem, *, method: str = "auto", batch_points: int | None = None) -> Eigenanalysis:
     """Solve the eigenproblem of ``system`` with left and right eigenvectors.
 
     ``method``: ``"auto"`` (standard route, points with ``κ' >`` :data:`STANDARD_MAX_CONDITION`
     handed over to the pencil route), ``"standard"`` or ``"pencil"`` only (module docstring).
+    ``batch_points``: the points of the whole computation that ``system`` is a block of (a grid solved
+    block by block), which decides whether the standard route's vector pass is compiled
+    (:data:`COMPILED_FINISH_MIN_SIZE`); default: the points of ``system``.
 
     Raises
     ------
@@ -578,7 +584,7 @@ def eigenanalysis(system: LinearSystem, *, method: str = "auto") -> Eigenanalysi
         lam, right, left, cond = _pencil_route(system)
         pencil = np.ones(shape, dtype=bool)
     else:
-        lam, right, left, cond, kappa = _standard_route(system)
+        lam, right, left, cond, kappa = _standard_route(system, batch_points)
         pencil = ~(kappa <= STANDARD_MAX_CONDITION) if method == "auto" else np.zeros(shape, dtype=bool)
         if np.any(pencil):
             if shape:

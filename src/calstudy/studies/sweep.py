@@ -291,8 +291,9 @@ def mode_validity(
     return (rest[..., None] & (own > 0)).astype(np.int8)
 
 
-def _eigen_block(model: NipModel, p: Parameters) -> dict[str, np.ndarray]:
-    eig = eigenanalysis(linearize(model, p))
+def _eigen_block(model: NipModel, p: Parameters, batch_points: int | None = None) -> dict[str, np.ndarray]:
+    """Eigenvalues, condition numbers and mode shapes of the modes at ``p``: one block of ``batch_points`` in all."""
+    eig = eigenanalysis(linearize(model, p), batch_points=batch_points)
     n = len(model.dofs)
     lam = eig.eigenvalues[..., :n]
     shapes = eig.mode_shapes[..., :n]  # (..., ndof, n)
@@ -354,7 +355,7 @@ def linear_chunk(grid: xr.Dataset, index: int = 0, count: int = 1) -> xr.Dataset
     for start in range(0, len(flat), BLOCK):
         sel = slice(start, start + BLOCK)
         p = Parameters(model.name, model.specs, {k: v[sel] for k, v in values.items()})  # checked by the grid job
-        out = _eigen_block(model, p)
+        out = _eigen_block(model, p, len(flat))
         m_sel = len(out["lam"])
         lam[start : start + m_sel] = out["lam"]
         cond[start : start + m_sel] = out["cond"]
@@ -407,7 +408,7 @@ def _map_chunk(grid: xr.Dataset, spec: SweepSpec, model: NipModel, index: int, c
         for start in range(0, hi - lo, BLOCK):
             sel = slice(start, start + BLOCK)
             p = Parameters(model.name, model.specs, {k: v[sel] for k, v in values.items()})  # checked by the grid job
-            out = _eigen_block(model, p)
+            out = _eigen_block(model, p, npts)
             at = slice(lo + start, lo + start + len(out["lam"]))
             lam[at], cond[at], shapes[sel] = out["lam"], out["cond"], out["shapes"]
             _, m = premise_margins(model, p, frequencies_hz=least_stable_frequency_hz(out["lam"])[:, None])

@@ -30,6 +30,24 @@ def test_chunks_give_the_same_result_as_one_job() -> None:
     np.testing.assert_array_equal(one["growth_rate"].values, three["growth_rate"].values)
 
 
+def test_compiled_vector_pass_is_decided_by_the_chunk_not_the_block(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A chunk solved in blocks takes the compiled vector pass in every block when the chunk is large enough."""
+    from calstudy.numerics import eigen
+    from calstudy.studies import sweep
+
+    calls = []
+    compiled_finish = eigen._finish_compiled
+    monkeypatch.setattr(eigen, "_finish_compiled", lambda *a: calls.append(len(a[0])) or compiled_finish(*a))
+    monkeypatch.setattr(sweep, "BLOCK", 4)
+    monkeypatch.setattr(eigen, "COMPILED_FINISH_MIN_SIZE", 9 * 8 * 8)  # the 9 points of DAMPING, 8 x 8
+    _, one = _run(DAMPING, 1)
+    assert calls == [4, 4, 1]  # blocks of 4 points, each below the size alone
+    calls.clear()
+    _, three = _run(DAMPING, 3)
+    assert calls == []  # chunks of 3 points: the numpy pass
+    np.testing.assert_allclose(one["growth_rate"].values, three["growth_rate"].values, rtol=1e-12, atol=1e-12)
+
+
 def test_sweep_values_match_pointwise_linearisation() -> None:
     grid, lin = _run(DAMPING)
     model = get_model("two-roller")

@@ -195,6 +195,13 @@ def _numbers() -> None:
             f"collocation at {diff['collocated_points']} points; line s in "
             f"[{np.nanmin(fast.untracked_bound):.4g}, {np.nanmax(fast.untracked_bound):.4g}] 1/s"
         )
+    for lag in (1.0, 20.0):
+        p = model.parameters(lag_factor=lag)
+        fast, ref = delay_eigenanalysis(model, p), delay_eigenanalysis_reference(model, p)
+        print(
+            f"lag_factor {lag:g}: fast untracked_bound {float(fast.untracked_bound):.4g}, untracked root "
+            f"{complex(fast.untracked_eigenvalue):.6g}; reference untracked root {complex(ref.untracked_eigenvalue):.6g}"
+        )
 
 
 if __name__ == "__main__":

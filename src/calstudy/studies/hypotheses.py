@@ -18,8 +18,9 @@ Each is put through the paper's three signatures, with criteria fixed in config
 * **S3** — along the k_by sweep of Figure 8 the tracked candidate's σ rises.
 
 A model with its own eigen route (the transit-time delay, solved by Newton's method) is
-evaluated point by point; a sweep point where the route fails is NaN, counted in
-``failed_points``, and a trend over a sweep with such a point does not hold.
+evaluated as one batch where the route solves it, else point by point; a sweep point where the
+route fails is NaN, counted in ``failed_points``, and a trend over a sweep with such a point does
+not hold.
 
 "Falling"/"rising" (``trend``): ``monotone`` — no step goes the wrong way by more than the
 round-off bound of its two points, and the net change from the first to the last point has

@@ -388,7 +388,7 @@ def delay_eigenanalysis_reference(
 #: :data:`NEWTON_TOLERANCE`): the intermediate roots only have to stay on their path, and Newton's error
 #: after a step of relative size ``δ`` is of order ``δ² |λ|/d`` (``d``: distance to the nearest other root).
 HOMOTOPY_TOLERANCE = 1e-3
-#: The screening line lies this fraction of the smallest tracked ``|λ|`` left of the leftmost tracked root.
+#: The screening line lies this fraction of the smallest tracked ``|λ|`` left of the leftmost tracked root ...
 SCREEN_MARGIN = 0.1
 #: ... and no further left than ``-SCREEN_DEPTH/τ`` (where ``|e^{-λτ}| ≤ e^{SCREEN_DEPTH}`` keeps the bound small).
 SCREEN_DEPTH = 2.0
@@ -543,9 +543,11 @@ def _homotopy(ds: DelaySystem, lam0: np.ndarray) -> np.ndarray:
 
 
 def _screening_line(lam: np.ndarray, tau: np.ndarray) -> np.ndarray:
-    """The line ``Re λ = s`` per point (flat): left of every tracked root, within ``SCREEN_DEPTH/τ`` and below the largest.
+    """The line ``Re λ = s`` per point (flat): left of the least stable tracked root and, down to ``-SCREEN_DEPTH/τ``, of all.
 
-    ``s = min(max(min Re λ - SCREEN_MARGIN min|λ|, -SCREEN_DEPTH/τ), max Re λ - SCREEN_MARGIN min|λ|)``.
+    ``s = min(max(min Re λ - SCREEN_MARGIN min|λ|, -SCREEN_DEPTH/τ), max Re λ - SCREEN_MARGIN min|λ|)``: a root
+    the continuation missed and the count does not see is more damped than every continued root (or than
+    ``SCREEN_DEPTH/τ`` and the least stable one), so it cannot be the least stable.
     """
     margin = SCREEN_MARGIN * np.min(np.abs(lam), axis=-1)
     with np.errstate(divide="ignore"):

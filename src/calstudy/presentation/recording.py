@@ -149,7 +149,9 @@ __all__ = [
     "TrajectoryFormatError",
     "check_trajectory",
     "extrema_indices",
+    "is_check_run",
     "recording_id",
+    "reference_recording",
     "write_recording",
 ]
 
@@ -246,6 +248,48 @@ def _run_name(trajectory: xr.Dataset) -> str:
     return name if variant == "reference" else f"{name}/{variant}"
 
 
+def _variant(trajectory: xr.Dataset) -> str:
+    return str(trajectory.calstudy.get("variant", "reference"))
+
+
+def is_check_run(trajectory: xr.Dataset) -> bool:
+    """Whether a trajectory is a convergence-check run: its ``variant`` attribute is there and not ``reference``.
+
+    The verification and the beyond-linear study label their runs ``reference``, ``half-amplitude``
+    or ``half-step`` (:mod:`calstudy.studies.verification`, :mod:`calstudy.studies.beyond`); a run
+    without the attribute (any other trajectory) counts as a reference run.
+
+    >>> import xarray as xr
+    >>> ds = xr.Dataset(attrs={"model": "two-roller", "case": "nominal", "mode": 2})
+    >>> is_check_run(ds), is_check_run(ds.assign_attrs(variant="reference")), is_check_run(ds.assign_attrs(variant="half-step"))
+    (False, False, True)
+    """
+    return _variant(trajectory) != "reference"
+
+
+def reference_recording(trajectory: xr.Dataset) -> str:
+    """File name of the reference run's recording for a check run (the same folder), from its ``run_id``.
+
+    The pipeline names a run's files ``<run_id>.nc`` and ``<run_id>.rrd``, and a check run's
+    ``run_id`` is its reference run's with the last part ``__reference`` replaced by
+    ``__<variant>`` (``calstudy.studies.verification.run_id``, ``calstudy.studies.beyond``).
+    Without a ``run_id`` ending that way: the reference run named by model, case and mode.
+
+    >>> import xarray as xr
+    >>> ds = xr.Dataset(attrs={"model": "m", "case": "c", "mode": 1, "variant": "half-step", "run_id": "m__c__mode1__half-step"})
+    >>> reference_recording(ds), reference_recording(ds.drop_attrs())
+    ('m__c__mode1__reference.rrd', '')
+    """
+    variant = str(trajectory.attrs.get("variant", "reference"))
+    run = str(trajectory.attrs.get("run_id", ""))
+    if run.endswith(f"__{variant}"):
+        return f"{run[: -len(variant)]}reference.rrd"
+    if {"model", "case", "mode"} <= set(trajectory.attrs):
+        a = trajectory.attrs
+        return f"the reference run of {a['model']}/{a['case']}/{a['mode']}"
+    return ""
+
+
 def recording_id(trajectory: xr.Dataset) -> str:
     """Deterministic recording id from the trajectory's ``model``, ``case`` and ``mode``.
 
@@ -278,7 +322,21 @@ def _only(j: int, m: int) -> list:
     return [rr.SeriesLines.from_fields(visible_series=[i == j for i in range(m)])]
 
 
+def _series_views(dofs: list[str], first_title: str = "displacement q (m)") -> list[rrb.TimeSeriesView]:
+    forces = ", ".join(f"Q_{d}" for d in dofs)
+    return [
+        rrb.TimeSeriesView(name=first_title, origin="q"),
+        rrb.TimeSeriesView(name="velocity q̇ (m/s)", origin="qdot"),
+        rrb.TimeSeriesView(name=f"nip force (N): {forces}; one at a time, click the legend", origin="nip_force",
+                           defaults=_only(0, len(dofs))),
+        rrb.TimeSeriesView(name="regime (s_stick/s_hat; contact 1, lifted off 0)", origin="regime"),
+        rrb.TimeSeriesView(name="nip geometry (m): h_min, s_hat; click the legend", origin="nip_geometry",
+                           defaults=_only(0, 2)),
+    ]
+
+
 def _blueprint(trajectory: xr.Dataset, sc: Scene) -> rrb.Blueprint:
+    """The full layout of a reference run: 2D views left, time series right."""
     dofs = [str(d) for d in trajectory["dof"].values]
     e, y = sc.rollers.exaggeration, sc.nip.thickness_scale
     spatial = rrb.Vertical(
@@ -293,19 +351,20 @@ def _blueprint(trajectory: xr.Dataset, sc: Scene) -> rrb.Blueprint:
             visual_bounds=_bounds(sc.nip.x_range, sc.nip.y_range, y),
         ),
     )
-    forces = ", ".join(f"Q_{d}" for d in dofs)
-    series = rrb.Vertical(
-        rrb.TimeSeriesView(name="displacement q (m)", origin="q"),
-        rrb.TimeSeriesView(name="velocity q̇ (m/s)", origin="qdot"),
-        rrb.TimeSeriesView(name=f"nip force (N): {forces}; one at a time, click the legend", origin="nip_force",
-                           defaults=_only(0, len(dofs))),
-        rrb.TimeSeriesView(name="regime (s_stick/s_hat; contact 1, lifted off 0)", origin="regime"),
-        rrb.TimeSeriesView(name="nip geometry (m): h_min, s_hat; click the legend", origin="nip_geometry",
-                           defaults=_only(0, 2)),
-        row_shares=[2, 2, 2, 2, 1],
-    )
+    series = rrb.Vertical(*_series_views(dofs), row_shares=[2, 2, 2, 2, 1])
     return rrb.Blueprint(
         rrb.Horizontal(spatial, series),  # equal columns: the default, no shares stored
+        rrb.TimePanel(timeline=TIMELINE, playback_speed=PLAYBACK_SPEED),
+        collapse_panels=False,
+    )
+
+
+def _check_blueprint(trajectory: xr.Dataset) -> rrb.Blueprint:
+    """The layout of a check recording: the time series only, one column; the first title names the reference."""
+    dofs = [str(d) for d in trajectory["dof"].values]
+    first = f"displacement q (m) — {_variant(trajectory)} check run; rollers and nip: {reference_recording(trajectory)}"
+    return rrb.Blueprint(
+        rrb.Vertical(*_series_views(dofs, first)),  # equal rows: the default, no shares stored
         rrb.TimePanel(timeline=TIMELINE, playback_speed=PLAYBACK_SPEED),
         collapse_panels=False,
     )
@@ -475,7 +534,10 @@ class RecordingWriter:
         series_bins: int = SERIES_BINS,
         scene_rate: float | None = SCENE_RATE,
         application_id: str = "calstudy",
+        scene: bool | None = None,
     ) -> None:
+        if scene is not None and not isinstance(scene, bool):
+            raise ValueError(f"scene = {scene!r}: must be True, False or None")
         for key, value in (("scene_every", scene_every), ("series_bins", series_bins)):
             if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < 1:
                 raise ValueError(f"{key} = {value!r}: must be an integer >= 1")
@@ -489,6 +551,8 @@ class RecordingWriter:
         self._scene_rate = scene_rate or None
         self._exaggeration = exaggeration
         self._thickness_scale = thickness_scale
+        self._scene_option = scene
+        self.scene: bool | None = scene  # decided by the first block when None
         self._rec: rr.RecordingStream | None = None
         self._layout: RollerLayout | None = None
         self._pending: _Samples | None = None  # samples of the display bin the last block left open
@@ -513,11 +577,16 @@ class RecordingWriter:
         self._layout = layout_from_trajectory(block)
         if self._exaggeration is None:  # from every sample of the first block, also when the scene is thinned out
             self._exaggeration = default_exaggeration(self._layout, samples.q)
-        sc = scene(block, exaggeration=self._exaggeration, thickness_scale=self._thickness_scale)
-        self._thickness_scale = sc.nip.thickness_scale
+        self.scene = not is_check_run(block) if self._scene_option is None else self._scene_option
+        if self.scene:
+            sc: Scene | None = scene(block, exaggeration=self._exaggeration, thickness_scale=self._thickness_scale)
+            self._thickness_scale = sc.nip.thickness_scale
+            blueprint = _blueprint(block, sc)
+        else:
+            sc, blueprint = None, _check_blueprint(block)
         rec = rr.RecordingStream(self._application_id, recording_id=recording_id(block), send_properties=False)
         self._rec = rec
-        rec.set_sinks(*self._sinks, default_blueprint=_blueprint(block, sc))
+        rec.set_sinks(*self._sinks, default_blueprint=blueprint)
         rec.send_recording_name(_run_name(block))
         _log_static(rec, block, sc)
 
@@ -547,7 +616,7 @@ class RecordingWriter:
         self._log_series(rec, done, bins[:open_from], final=last)
         # -- 2D views --------------------------------------------------------------------------
         index = self._next_index + np.arange(len(samples.t))
-        candidates = np.flatnonzero(index % self._scene_every == 0)
+        candidates = np.flatnonzero(index % self._scene_every == 0) if self.scene else index[:0]
         if self._scene_rate:
             slots = np.floor(samples.t[candidates] * self._scene_rate).astype(np.int64)
             first = np.r_[True, slots[1:] != slots[:-1]] & (slots > self._last_slot)
@@ -649,12 +718,21 @@ def _series_style(rec: rr.RecordingStream, entity: str, names: list[str], colour
     rec.log(entity, rr.SeriesLines(names=names, colors=colours, **style), static=True)
 
 
-def _log_static(rec: rr.RecordingStream, trajectory: xr.Dataset, sc: Scene) -> None:
-    """Everything that does not change along the run: text, properties, series styles, steady geometry."""
+def _log_static(rec: rr.RecordingStream, trajectory: xr.Dataset, sc: Scene | None) -> None:
+    """Everything that does not change along the run: properties, series styles, steady geometry (``sc``).
+
+    ``sc is None``: a check recording (no 2D views); its properties name the variant and the reference
+    run's recording instead of the exaggeration and the thickness scale.
+    """
     dofs = [str(d) for d in trajectory["dof"].values]
     rollers = [str(r) for r in trajectory["roller"].values]
     k = len(rollers)
     c = trajectory.calstudy
+    drawing = (
+        {"exaggeration": float(sc.rollers.exaggeration), "thickness_scale": float(sc.nip.thickness_scale)}
+        if sc is not None
+        else {"variant": _variant(trajectory), "reference_recording": reference_recording(trajectory)}
+    )
     rec.send_property(
         "calstudy",
         rr.AnyValues(
@@ -665,8 +743,7 @@ def _log_static(rec: rr.RecordingStream, trajectory: xr.Dataset, sc: Scene) -> N
             integrator=str(c.get("integrator", "")),
             time_step=float(c.get("time_step", math.nan)),
             coordinates=str(c.get("coordinates", "")),
-            exaggeration=float(sc.rollers.exaggeration),
-            thickness_scale=float(sc.nip.thickness_scale),
+            **drawing,
             rerun_sdk_version=rr.__version__,
             calstudy_version=__version__,
             parameters=json.dumps(c.parameters),
@@ -682,6 +759,8 @@ def _log_static(rec: rr.RecordingStream, trajectory: xr.Dataset, sc: Scene) -> N
     step = rr.components.InterpolationMode.StepAfter
     _series_style(rec, "regime/in_contact", ["in contact"], [(0, 0, 0)], interpolation_mode=step)
     _series_style(rec, "nip_geometry", ["h_min", "s_hat"], [_NIP, _NIP])
+    if sc is None:
+        return
 
     # rollers view: steady circles and the paper (static); moving circles with the line of centres (styles)
     rv = sc.rollers

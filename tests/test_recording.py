@@ -13,6 +13,7 @@ import numpy as np
 import pyarrow as pa
 import pytest
 import rerun as rr
+import xarray as xr
 from rerun.chunk import RrdReader
 from test_scene import synthetic_trajectory
 
@@ -157,8 +158,10 @@ def test_exaggeration_and_versions_are_stated_in_the_recording(written):
     assert f"rollers (displacements × {factor:g})" in _view_names(written[1])
     props = "__properties/calstudy"
     assert _one(static, props, "exaggeration") == factor
-    assert _one(static, props, "rerun_sdk_version") == rr.__version__
-    assert _one(static, props, "model") == "two-roller" and _one(static, props, "mode") == ds.attrs["mode"]
+    assert _one(static, props, "calstudy_version") == recording.__version__
+    # model, case and mode are the recording's name, the rerun-sdk version is the file's store version
+    assert _one(static, "__properties", "RecordingInfo:name") == f"two-roller/{ds.attrs['case']}/{ds.attrs['mode']}"
+    assert "model" not in static[props] and "rerun_sdk_version" not in static[props]
 
 
 def test_nip_view_shows_the_paper_leaving_with_h_min(written):
@@ -508,3 +511,106 @@ def test_writer_options_are_checked_by_name(tmp_path):
         writer.write_block(ds.isel(time=slice(0, 10)))
         with pytest.raises(TrajectoryFormatError, match="previous block"):
             writer.write_block(ds.isel(time=slice(5, 20)))
+
+
+# -- check recordings: a convergence-check run's recording holds its time series, not the 2D scene ------------
+
+
+def _as_run(ds, variant: str):
+    """``ds`` labelled as the pipeline labels a run of the verification (``variant``, ``run_id``)."""
+    a = ds.attrs
+    return ds.assign_attrs(variant=variant, run_id=f"{a['model']}__{a['case']}__mode{a['mode']}__{variant}")
+
+
+@pytest.fixture(scope="module")
+def check_and_reference(tmp_path_factory, written):
+    """The same lift-off trajectory written as a half-step check run, as a reference run and with its role unlabelled."""
+    ds = written[0]
+    folder = tmp_path_factory.mktemp("check")
+    out = {}
+    for name, labelled in (("check", _as_run(ds, "half-step")), ("reference", _as_run(ds, "reference")), ("plain", ds)):
+        path = folder / f"{name}.rrd"
+        write_recording(labelled, path)
+        out[name] = (path, *_read(path))
+    return ds, out
+
+
+def _blueprint_kinds(path: Path) -> list[str]:
+    return [v for row in _blueprint_rows(path).get("ViewBlueprint:class_identifier", []) for v in row]
+
+
+def test_a_check_recording_holds_no_2d_entity_and_no_2d_view(check_and_reference):
+    _, out = check_and_reference
+    path, temporal, static = out["check"]
+    assert not [e for e in (*temporal, *static) if e.startswith(("rollers", "nip/"))]
+    assert set(_blueprint_kinds(path)) == {"TimeSeries"} and len(_blueprint_kinds(path)) == 5
+    assert "VisualBounds2D:range" not in _blueprint_rows(path)
+    props = static["__properties/calstudy"]
+    assert "exaggeration" not in props and "thickness_scale" not in props  # nothing is drawn exaggerated
+    verify = subprocess.run([str(RERUN), "rrd", "verify", str(path)], capture_output=True, text=True,
+                            env={**os.environ, "CI": "1"}, timeout=120)
+    assert verify.returncode == 0, verify.stderr
+
+
+def test_a_check_recording_names_its_variant_and_the_reference_recording(check_and_reference):
+    ds, out = check_and_reference
+    path, _, static = out["check"]
+    a = ds.attrs
+    reference = f"{a['model']}__{a['case']}__mode{a['mode']}__reference.rrd"
+    assert _one(static, "__properties/calstudy", "reference_recording") == reference
+    assert _one(static, "__properties/calstudy", "variant") == "half-step"
+    (title,) = [name for name in _view_names(path) if name.startswith("displacement q")]
+    assert reference in title and "half-step" in title
+    assert _one(static, "__properties", "RecordingInfo:name").endswith("/half-step")
+    (entry,) = RrdReader(path).recordings()
+    assert entry.recording_id == recording_id(_as_run(ds, "half-step")) != recording_id(ds)
+
+
+def test_a_check_recording_holds_the_time_series_of_a_full_recording(check_and_reference):
+    # The same decimation as a reference recording: the time-series entities are the full recording's, row for row.
+    _, out = check_and_reference
+    _, check, check_static = out["check"]
+    _, full, full_static = out["reference"]
+    series = {e: cols for e, cols in full.items() if not e.startswith(("rollers", "nip/"))}
+    assert set(series) == set(check) and "regime/in_contact" in series
+    for entity, cols in series.items():
+        assert check[entity] == cols, entity
+    for entity in ("q", "qdot", "nip_force", "nip_geometry", "regime/in_contact"):
+        assert check_static[entity] == full_static[entity], entity  # the same names, colours, aggregation
+
+
+def test_a_reference_recording_is_the_full_recording(check_and_reference, written):
+    # variant "reference" and no variant at all: the full layout (2D and time series), the same entities and
+    # values, the exaggeration and thickness scale stated; only the run's label differs.
+    _, out = check_and_reference
+    (ref_path, ref, ref_static), (plain_path, plain, plain_static) = out["reference"], out["plain"]
+    assert ref == plain == written[3]
+    assert {e: c for e, c in ref_static.items() if not e.startswith("__properties")} == {
+        e: c for e, c in plain_static.items() if not e.startswith("__properties")
+    }
+    assert ref_static["__properties/calstudy"] == plain_static["__properties/calstudy"] == written[4]["__properties/calstudy"]
+    assert {"rollers/circles", "nip/lines", "nip/sticking"} <= set(ref)
+    assert sorted(_blueprint_kinds(ref_path)) == sorted(_blueprint_kinds(plain_path)) == ["2D", "2D", *["TimeSeries"] * 5]
+    assert sorted(_view_names(ref_path)) == sorted(_view_names(plain_path)) == sorted(_view_names(written[1]))
+
+
+def test_check_run_role_and_reference_name_from_the_attributes():
+    ds = xr.Dataset(attrs={"model": "two-roller", "case": "nominal", "mode": 2})
+    assert not recording.is_check_run(ds) and not recording.is_check_run(ds.assign_attrs(variant="reference"))
+    assert recording.is_check_run(ds.assign_attrs(variant="half-amplitude"))
+    beyond = ds.assign_attrs(variant="half-step", run_id="two-roller__nominal__beyond__mode2__A0.1__half-step")
+    assert recording.reference_recording(beyond) == "two-roller__nominal__beyond__mode2__A0.1__reference.rrd"
+    # a run_id that is not "<reference's>__<variant>": the reference run named by model, case and mode
+    assert recording.reference_recording(ds.assign_attrs(variant="half-step", run_id="x")) == (
+        "the reference run of two-roller/nominal/2"
+    )
+
+
+def test_scene_option_overrides_the_role(tmp_path):
+    ds = _as_run(synthetic_trajectory(duration=0.01), "half-amplitude")
+    full, bare = tmp_path / "full.rrd", tmp_path / "bare.rrd"
+    write_recording(ds, full, scene=True)
+    write_recording(ds.assign_attrs(variant="reference"), bare, scene=False)
+    assert "rollers/circles" in _read(full)[0] and "rollers/circles" not in _read(bare)[0]
+    with pytest.raises(ValueError, match="scene = 1"):
+        recording.RecordingWriter(duration=1.0, scene=1)

@@ -363,11 +363,9 @@ def _check_blueprint(trajectory: xr.Dataset) -> rrb.Blueprint:
     """The layout of a check recording: the time series only, one column; the first title names the reference."""
     dofs = [str(d) for d in trajectory["dof"].values]
     first = f"displacement q (m) — {_variant(trajectory)} check run; rollers and nip: {reference_recording(trajectory)}"
-    return rrb.Blueprint(
-        rrb.Vertical(*_series_views(dofs, first)),  # equal rows: the default, no shares stored
-        rrb.TimePanel(timeline=TIMELINE, playback_speed=PLAYBACK_SPEED),
-        collapse_panels=False,
-    )
+    # equal rows (the default, no shares stored); no time panel state: sim_time is the only timeline,
+    # and the slow motion serves the 2D animation, which a check recording does not have
+    return rrb.Blueprint(rrb.Vertical(*_series_views(dofs, first)), collapse_panels=False)
 
 
 def extrema_indices(bins: np.ndarray, values: np.ndarray) -> np.ndarray:
@@ -506,6 +504,12 @@ class RecordingWriter:
       :data:`CHUNK_ROWS` frames.
     * the orbit (thin lines in the rollers view) is the path of the drawn centres, logged on
       :meth:`close`.
+    * a **check recording** (``scene=False``; by default for a convergence-check run, a first block
+      whose ``variant`` attribute is not ``reference``, :func:`is_check_run`): the time series as
+      above, the properties with ``variant`` and ``reference_recording`` (:func:`reference_recording`)
+      instead of the exaggeration and thickness scale, a layout of the five time-series views only
+      (the first one's title names the reference recording), no 2D entity: the check run's
+      animation cannot be told from its reference run's, whose recording holds it.
 
     After each block the stream is flushed: a file then holds every block written so far (a
     killed run leaves the blocks before the kill, without the footer that :meth:`close` writes).
@@ -517,8 +521,9 @@ class RecordingWriter:
     duration
         Simulation time the run will cover (s): sets the display bins; ``None``: no decimation
         of the time series.
-    exaggeration, thickness_scale, scene_every, application_id
-        As in :func:`write_recording`; ``exaggeration=None`` is chosen from the first block.
+    exaggeration, thickness_scale, scene_every, application_id, scene
+        As in :func:`write_recording`; ``exaggeration=None`` is chosen from the first block, ``scene=None``
+        from the first block's ``variant`` (the attribute :attr:`scene` then says which).
     series_bins, scene_rate
         Display bins over ``duration``; 2D frames per second of simulation time at most
         (``None``: every ``scene_every``-th sample).
@@ -733,18 +738,15 @@ def _log_static(rec: rr.RecordingStream, trajectory: xr.Dataset, sc: Scene | Non
         if sc is not None
         else {"variant": _variant(trajectory), "reference_recording": reference_recording(trajectory)}
     )
+    # (model, case, mode: in the recording's name; the rerun-sdk version: in the file's store info)
     rec.send_property(
         "calstudy",
         rr.AnyValues(
-            model=c.model,
-            case=c.case,
-            mode=c.attr("mode"),
             amplitude=c.get("amplitude", math.nan),
             integrator=str(c.get("integrator", "")),
             time_step=float(c.get("time_step", math.nan)),
             coordinates=str(c.get("coordinates", "")),
             **drawing,
-            rerun_sdk_version=rr.__version__,
             calstudy_version=__version__,
             parameters=json.dumps(c.parameters),
         ),
@@ -841,6 +843,7 @@ def write_recording(
     scene_every: int = 1,
     series_bins: int = SERIES_BINS,
     scene_rate: float | None = SCENE_RATE,
+    scene: bool | None = None,
 ) -> float:
     """Write a Rerun recording of a whole trajectory dataset to ``path`` (atomically); return the exaggeration.
 
@@ -871,11 +874,15 @@ def write_recording(
         Display bins of the time series over the run (:class:`RecordingWriter`).
     scene_rate
         2D frames per second of simulation time at most; ``None``: every ``scene_every``-th sample.
+    scene
+        Draw the 2D views (rollers, nip); ``None``: for a reference run only, a convergence-check run
+        (:func:`is_check_run`) gets a *check recording* (:class:`RecordingWriter`).
 
     Returns
     -------
     float
-        The exaggeration factor used (also stated in the recording).
+        The exaggeration factor used (also stated in the recording; a check recording draws
+        nothing exaggerated, the factor is the one its rollers view would have).
 
     Raises
     ------
@@ -893,6 +900,7 @@ def write_recording(
         "series_bins": series_bins,
         "scene_rate": scene_rate,
         "application_id": application_id,
+        "scene": scene,
     }
     target = Path(path)
     # Rerun creates the file itself (normal permissions); the name is unique to this call.

@@ -107,6 +107,6 @@ validity:
 # The hypothesis table on a subset that meets every signature test both ways where a variant does:
 # the faithful model (S1 fails, S2 passes), a variant that does not apply (a row saying so), one that
 # changes the k_by dependence (printed-bedding), both dynamic routes (free-spin: Table 1 outside the
-# valid domain; transit-lag: S1 passes, Newton fails at some sweep points) and a pair.
+# valid domain; transit-lag: S1 passes) and a pair.
 hypotheses:
   combinations: [faithful, printed-eq9a, printed-bedding, free-spin, transit-lag, printed-eq13+printed-eq21]

@@ -15,9 +15,10 @@ What it prints:
    verify time.
 3. **study** (``--results DIR``) — every ``DIR/trajectories/**/*.nc`` rewritten as the pipeline writes it
    (``scene_every=4`` for the ``beyond_*`` runs) into a scratch folder (``DIR`` is only read): count, total size,
-   total of the reference runs only, the largest file, the slowest verify, the write time per recording, where
-   the bytes go (:func:`parts`: blueprint, footer, static, time series, 2D) and the size of a recording of a
-   2-sample run (the cost of a file before any data).
+   totals of the reference runs and of the convergence-check runs (check recordings), the largest file, the
+   slowest verify, the write time per recording, where the bytes go (:func:`parts`: blueprint, footer, static,
+   time series, 2D) and the size of a recording of a 2-sample run, reference and check (the cost of a file
+   before any data).
 4. **streaming** — ``python -m calstudy.cli_simulate`` in a subprocess: time from the process start until the
    file holds its first data, and the blocks/s it reports.
 
@@ -225,11 +226,12 @@ def bench_runs(folder: Path) -> None:
 
 def bench_study(results: Path, folder: Path) -> None:
     print(f"== study: every trajectory under {results / 'trajectories'} rewritten into a scratch folder ==")
-    total = reference = 0
+    total = reference = checks = 0
     largest = (0, "")
     slowest = (0.0, "")
     writes: list[float] = []
     by_part: dict[str, int] = {}
+    first: dict[bool, Path] = {}
     ncs = sorted((results / "trajectories").rglob("*.nc"))
     started = time.perf_counter()
     for nc in ncs:
@@ -240,7 +242,11 @@ def bench_study(results: Path, folder: Path) -> None:
         writes.append(time.perf_counter() - began)
         size = path.stat().st_size
         total += size
-        reference += size if ds.attrs.get("variant", "reference") == "reference" else 0
+        first.setdefault(recording.is_check_run(ds), nc)
+        if recording.is_check_run(ds):
+            checks += size
+        else:
+            reference += size
         largest = max(largest, (size, nc.name))
         slowest = max(slowest, (verify_seconds(path), nc.name))
         for key, value in parts(path).items():
@@ -248,15 +254,15 @@ def bench_study(results: Path, folder: Path) -> None:
     old = sum(p.stat().st_size for p in (results / "trajectories").rglob("*.rrd"))
     print(f"recordings: {len(ncs)} (written and verified in {time.perf_counter() - started:.0f} s)")
     print(f"total: {total / 1e6:.1f} MB (the .rrd files now in {results}: {old / 1e6:.1f} MB)")
-    print(f"reference runs only: {reference / 1e6:.1f} MB")
+    print(f"reference runs only: {reference / 1e6:.1f} MB; convergence-check runs only (check recordings): {checks / 1e6:.1f} MB")
     print(f"largest: {largest[0] / 1e6:.2f} MB ({largest[1]})")
     print(f"slowest rrd verify: {slowest[0]:.2f} s ({slowest[1]})")
     print(f"write time per recording: median {np.median(writes):.3f} s, largest {max(writes):.3f} s, total {sum(writes):.1f} s")
     print("bytes by part: " + ", ".join(f"{k} {v / 1e6:.1f} MB" for k, v in by_part.items()))
-    if ncs:
+    for nc in first.values():  # the first reference run and the first check run
         empty = folder / "two-samples.rrd"
-        write_recording(xr.load_dataset(ncs[0]).isel(time=slice(0, 2)), empty)
-        print(f"a 2-sample run of {ncs[0].name}: {empty.stat().st_size} bytes ({parts(empty)})")
+        write_recording(xr.load_dataset(nc).isel(time=slice(0, 2)), empty)
+        print(f"a 2-sample run of {nc.name}: {empty.stat().st_size} bytes ({parts(empty)})")
 
 
 def bench_streaming(folder: Path) -> None:

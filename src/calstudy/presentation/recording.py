@@ -44,8 +44,15 @@ so the 17–30 Hz vibrations can be followed by eye).
   absent for the sticking models) and contact (1 pressed, 0 lifted off);
   the nip geometry h_min and s_hat (one at a time, as the forces).
 
-Run, integrator, time step, coordinates, exaggeration and versions: the recording's
-properties (``calstudy``; the viewer shows them when the recording is selected).
+Run (the recording's name, ``<model>/<case>/<mode>[/<variant>]``), amplitude, integrator, time
+step, coordinates, exaggeration, calstudy version: the recording's properties (``calstudy``; the
+viewer shows them when the recording is selected, the rerun-sdk version as "Source RRD version").
+
+A convergence-check run (``variant`` ``half-amplitude`` or ``half-step``, :func:`is_check_run`) gets a
+*check recording*: the same time series, one column of the same five time-series views (the first
+one's title names the reference run's recording), properties naming the variant and the reference
+recording (:func:`reference_recording`), no 2D entity and no 2D view — its animation cannot be told
+from its reference run's, whose recording holds it (``docs/recordings.md``).
 
 What is stored, and how exactly
 -------------------------------
@@ -57,8 +64,8 @@ models), ``regime/in_contact`` (where it changes, and at the end: a step line),
 and paper), ``rollers/circles`` (moving circles and the line of centres),
 ``rollers/orbit``, ``nip/lines`` (per frame: paper outline, roller surfaces, nip
 entry, narrowest point), ``nip/sticking``; recording property
-``calstudy`` (model, case, mode, amplitude, integrator, time step, coordinates,
-exaggeration, thickness scale, rerun-sdk and calstudy versions, parameters JSON).
+``calstudy`` (amplitude, integrator, time step, coordinates, exaggeration, thickness scale
+— a check recording: variant and reference recording instead —, calstudy version, parameters JSON).
 Time series are float64 in the dataset's SI units, bit-identical to the dataset's
 values at the dataset's times (a recording holds no NaN: ``rerun rrd compare`` of a file with
 itself passes); times are int64 nanoseconds, ``round(t · 1e9)`` (exact to 0.5 ns);

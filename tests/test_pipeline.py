@@ -148,6 +148,18 @@ def test_every_dataset_is_cf_complete_with_provenance(run):
             assert "numpy" in json.loads(ds.attrs["package_versions"])
 
 
+def test_calstudy_run_on_its_own_passes_a_step_the_settings_the_workflow_passes(run, tmp_path):
+    # valid_search draws one Sobol' dimension per parameter of a mapping: the mapping's order is
+    # part of the result, and the workflow hands the step its settings as canonical (sorted) JSON
+    out = tmp_path / "valid_search.nc"
+    cmd = [sys.executable, "-m", "calstudy", "run", "valid_search", "--configfile", str(REPO / "config" / "config.yaml")]
+    cmd += ["--configfile", str(CI), "--model", "two-roller", "--output", str(out)]
+    proc = subprocess.run(cmd, capture_output=True, text=True, cwd=tmp_path, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    alone, piped = read_dataset(out), read_dataset(run / "results" / "validity" / "two-roller.nc")
+    xr.testing.assert_identical(alone.drop_attrs(), piped.drop_attrs())
+
+
 def test_calstudy_run_on_its_own_gives_the_same_grid_and_writes_its_command(run, tmp_path):
     out = tmp_path / "grid.nc"
     cmd = [

@@ -14,13 +14,34 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import json
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from calstudy.pipeline import settings as step_settings
+from calstudy.pipeline import settings as _settings
 from calstudy.pipeline.provenance import Provenance, logged
 from calstudy.pipeline.steps import STEPS
+
+
+class _Canonical:
+    """:mod:`calstudy.pipeline.settings` as the workflow passes it: through its canonical JSON.
+
+    The rules hand a step ``settings.as_json(...)`` (sorted keys); a step that iterates a mapping
+    (e.g. the Sobol' dimensions of ``valid_search``) must see the same order here, or the
+    stand-alone command in an output's ``history`` would not reproduce that output.
+    """
+
+    def __getattr__(self, name: str) -> Callable[..., Any]:
+        build = getattr(_settings, name)
+
+        def canonical(*args: Any, **kwargs: Any) -> Any:
+            return json.loads(_settings.as_json(build(*args, **kwargs)))
+
+        return canonical
+
+
+step_settings = _Canonical()
 
 __all__ = ["add_run_parser", "run_step"]
 

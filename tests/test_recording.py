@@ -543,7 +543,7 @@ def test_a_check_recording_holds_no_2d_entity_and_no_2d_view(check_and_reference
     _, out = check_and_reference
     path, temporal, static = out["check"]
     assert not [e for e in (*temporal, *static) if e.startswith(("rollers", "nip/"))]
-    assert set(_blueprint_kinds(path)) == {"TimeSeries"} and len(_blueprint_kinds(path)) == 5
+    assert set(_blueprint_kinds(path)) == {"TimeSeries"} and len(_blueprint_kinds(path)) == 3  # q, q̇, regime
     assert "VisualBounds2D:range" not in _blueprint_rows(path)
     props = static["__properties/calstudy"]
     assert "exaggeration" not in props and "thickness_scale" not in props  # nothing is drawn exaggerated
@@ -566,17 +566,21 @@ def test_a_check_recording_names_its_variant_and_the_reference_recording(check_a
     assert entry.recording_id == recording_id(_as_run(ds, "half-step")) != recording_id(ds)
 
 
-def test_a_check_recording_holds_the_time_series_of_a_full_recording(check_and_reference):
-    # The same decimation as a reference recording: the time-series entities are the full recording's, row for row.
+def test_a_check_recording_holds_the_state_and_regime_series_of_a_full_recording(check_and_reference):
+    # The same decimation as a reference recording: q, q̇ and the regime are the full recording's, row for row;
+    # the nip forces and the nip geometry (derived from the state through the model) are left to the NetCDF.
     _, out = check_and_reference
     _, check, check_static = out["check"]
     _, full, full_static = out["reference"]
-    series = {e: cols for e, cols in full.items() if not e.startswith(("rollers", "nip/"))}
-    assert set(series) == set(check) and "regime/in_contact" in series
+    series = {e: cols for e, cols in full.items() if not e.startswith(("rollers", "nip/", "nip_force", "nip_geometry"))}
+    assert {"q", "qdot", "regime/in_contact"} <= set(series)
+    assert "nip_force" in full and "nip_geometry" in full  # what the check recording leaves out is there in the full one
+    assert set(series) == set(check)
     for entity, cols in series.items():
         assert check[entity] == cols, entity
-    for entity in ("q", "qdot", "nip_force", "nip_geometry", "regime/in_contact"):
+    for entity in ("q", "qdot", "regime/in_contact"):
         assert check_static[entity] == full_static[entity], entity  # the same names, colours, aggregation
+    assert "nip_force" not in check_static and "nip_geometry" not in check_static
 
 
 def test_a_reference_recording_is_the_full_recording(check_and_reference, written):

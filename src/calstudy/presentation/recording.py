@@ -49,10 +49,13 @@ step, coordinates, exaggeration, calstudy version: the recording's properties (`
 viewer shows them when the recording is selected, the rerun-sdk version as "Source RRD version").
 
 A convergence-check run (``variant`` ``half-amplitude`` or ``half-step``, :func:`is_check_run`) gets a
-*check recording*: the same time series, one column of the same five time-series views (the first
-one's title names the reference run's recording), properties naming the variant and the reference
-recording (:func:`reference_recording`), no 2D entity and no 2D view — its animation cannot be told
-from its reference run's, whose recording holds it (``docs/recordings.md``).
+*check recording*: the state q, q̇ (what the check's growth-rate fit reads) and the regime (the
+premises along the run: sticking points, contact), decimated as in the full recording, in one
+column of those three views (the first one's title names the reference run's recording),
+properties naming the variant and the reference recording (:func:`reference_recording`); no 2D
+entity or view — its animation cannot be told from its reference run's, whose recording holds it —
+and no nip forces or nip geometry, which follow from the state through the model (the NetCDF
+trajectory keeps them at every sample; ``docs/recordings.md``).
 
 What is stored, and how exactly
 -------------------------------
@@ -329,14 +332,21 @@ def _only(j: int, m: int) -> list:
     return [rr.SeriesLines.from_fields(visible_series=[i == j for i in range(m)])]
 
 
-def _series_views(dofs: list[str], first_title: str = "displacement q (m)") -> list[rrb.TimeSeriesView]:
+def _series_views(dofs: list[str], first_title: str = "displacement q (m)", *, check: bool = False) -> list[rrb.TimeSeriesView]:
+    """The time-series views; ``check``: those of a check recording (the state and the regime only)."""
     forces = ", ".join(f"Q_{d}" for d in dofs)
-    return [
+    state = [
         rrb.TimeSeriesView(name=first_title, origin="q"),
         rrb.TimeSeriesView(name="velocity q̇ (m/s)", origin="qdot"),
+    ]
+    regime = rrb.TimeSeriesView(name="regime (s_stick/s_hat; contact 1, lifted off 0)", origin="regime")
+    if check:
+        return [*state, regime]
+    return [
+        *state,
         rrb.TimeSeriesView(name=f"nip force (N): {forces}; one at a time, click the legend", origin="nip_force",
                            defaults=_only(0, len(dofs))),
-        rrb.TimeSeriesView(name="regime (s_stick/s_hat; contact 1, lifted off 0)", origin="regime"),
+        regime,
         rrb.TimeSeriesView(name="nip geometry (m): h_min, s_hat; click the legend", origin="nip_geometry",
                            defaults=_only(0, 2)),
     ]
@@ -372,7 +382,7 @@ def _check_blueprint(trajectory: xr.Dataset) -> rrb.Blueprint:
     first = f"displacement q (m) — {_variant(trajectory)} check run; rollers and nip: {reference_recording(trajectory)}"
     # equal rows (the default, no shares stored); no time panel state: sim_time is the only timeline,
     # and the slow motion serves the 2D animation, which a check recording does not have
-    return rrb.Blueprint(rrb.Vertical(*_series_views(dofs, first)), collapse_panels=False)
+    return rrb.Blueprint(rrb.Vertical(*_series_views(dofs, first, check=True)), collapse_panels=False)
 
 
 def extrema_indices(bins: np.ndarray, values: np.ndarray) -> np.ndarray:
@@ -660,7 +670,8 @@ class RecordingWriter:
 
         send("q", s.q)
         send("qdot", s.qdot)
-        send("nip_force", s.nip_force)
+        if self.scene:  # a check recording holds the state and the regime only (module docstring)
+            send("nip_force", s.nip_force)
         # s_stick/s_hat exists only while the roller touches the paper (NaN in the dataset otherwise, and
         # always for the sticking models): logged per roller at those times only, so that a recording holds
         # no NaN (`rerun rrd compare` counts NaN != NaN as a difference, even against the same file).
@@ -682,7 +693,8 @@ class RecordingWriter:
             changed[-1] = True
             self._contact_before = float(contact[-1])
             _send_scalars(rec, "regime/in_contact", s.t[changed], contact[changed][:, None])
-        send("nip_geometry", np.column_stack([s.h_min, s.s_hat]))
+        if self.scene:
+            send("nip_geometry", np.column_stack([s.h_min, s.s_hat]))
 
     def close(self) -> None:
         """Log the open display bin and the orbit, flush, write the footer and disconnect."""
@@ -763,13 +775,13 @@ def _log_static(rec: rr.RecordingStream, trajectory: xr.Dataset, sc: Scene | Non
     minmax = rr.components.AggregationPolicy.MinMax
     for var, prefix in (("q", ""), ("qdot", "d/dt ")):
         _series_style(rec, var, [f"{prefix}{d}" for d in dofs], [_DOF_COLOURS[d] for d in dofs], aggregation_policy=minmax)
-    _series_style(rec, "nip_force", [f"Q_{d}" for d in dofs], [_DOF_COLOURS[d] for d in dofs], aggregation_policy=minmax)
     # (s_stick/s_hat: styled with its first value, RecordingWriter._log_series)
     step = rr.components.InterpolationMode.StepAfter
     _series_style(rec, "regime/in_contact", ["in contact"], [(0, 0, 0)], interpolation_mode=step)
-    _series_style(rec, "nip_geometry", ["h_min", "s_hat"], [_NIP, _NIP])
-    if sc is None:
+    if sc is None:  # a check recording: no nip forces, no nip geometry (derived from the state; module docstring)
         return
+    _series_style(rec, "nip_force", [f"Q_{d}" for d in dofs], [_DOF_COLOURS[d] for d in dofs], aggregation_policy=minmax)
+    _series_style(rec, "nip_geometry", ["h_min", "s_hat"], [_NIP, _NIP])
 
     # rollers view: steady circles and the paper (static); moving circles with the line of centres (styles)
     rv = sc.rollers

@@ -6,8 +6,8 @@
 # One .smk per step under workflow/rules/; each workflow/scripts/<step>.py is a few lines that
 # call the step's function in calstudy.pipeline.steps (the same function as `calstudy run STEP`);
 # the configuration schema is package data (workflow/schemas/config.schema.yaml links to it).
-# Each rule's inputs include the calstudy sources its step imports, and its params only the
-# settings it needs: a code or config edit reruns exactly the jobs it affects.
+# Each rule's params hold a digest of the calstudy sources its step imports and the settings
+# it needs: a code or config edit reruns exactly the jobs it affects.
 # Paths to the repository's own files are resolved from this file's directory, so the
 # workflow runs from any working directory (--directory/-d) and can be included from another
 # Snakefile: results/, reports/, logs/ and benchmarks/ are written below the working directory.

@@ -104,6 +104,19 @@ def test_editing_a_physics_module_reruns_the_linear_nonlinear_figure_and_report_
 
 
 @pytest.mark.slow
+def test_touching_a_source_without_changing_it_reruns_nothing(ci_study):
+    # the rules carry a digest of their sources' contents (params `code`), not the files' times
+    path = ci_study.root / "src" / "calstudy" / "physics" / "nip.py"
+    stat = path.stat()
+    os.utime(path)  # newer than every output
+    try:
+        counts, out = dry_run(ci_study, "--configfile", "config/ci.yaml")
+    finally:
+        os.utime(path, ns=(stat.st_atime_ns, stat.st_mtime_ns))
+    assert "Nothing to be done" in out and counts == {}
+
+
+@pytest.mark.slow
 def test_editing_the_figure_module_reruns_only_figure_jobs_and_the_report(ci_study):
     with edited(ci_study.root / "src" / "calstudy" / "presentation" / "figures.py", "\n# a restyled figure\n"):
         counts, _ = dry_run(ci_study, "--configfile", "config/ci.yaml")

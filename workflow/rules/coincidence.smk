@@ -14,11 +14,10 @@ localrules:
 
 
 rule coincidence:
-    input:
-        code=step_sources("coincidence"),
     output:
         "results/coincidence/{model}.nc",
     params:
+        code=step_digest("coincidence"),
         settings=lambda wildcards: settings.as_json(settings.coincidence(config, wildcards.model)),
     threads: 1
     log:
@@ -34,11 +33,12 @@ rule coincidence:
 
 rule coincidence_figure:
     input:
-        code=step_sources("coincidence_figure"),
         datasets=expand("results/coincidence/{model}.nc", model=COINCIDENCE_MODELS),
     output:
         condition=report("reports/coincidence_condition.png", caption="../report/coincidence.rst", category="8. Sec. 2: coincidence and damping"),
         secular=report("reports/coincidence_secular.png", caption="../report/coincidence.rst", category="8. Sec. 2: coincidence and damping"),
+    params:
+        code=step_digest("coincidence_figure"),
     threads: 1
     log:
         "logs/coincidence/figure.log",
@@ -53,10 +53,11 @@ rule coincidence_figure:
 
 rule coincidence_summary:
     input:
-        code=step_sources("coincidence_summary"),
         datasets=expand("results/coincidence/{model}.nc", model=COINCIDENCE_MODELS),
     output:
         md="reports/coincidence.md",
+    params:
+        code=step_digest("coincidence_summary"),
     threads: 1
     log:
         "logs/coincidence/summary.log",

@@ -8,8 +8,10 @@
 # Rules carry no file paths in params: only the content their step needs
 # (calstudy.pipeline.settings, as canonical JSON), so a config change reruns exactly the jobs it
 # affects, and the same config under another name, or the clone moved elsewhere, reruns none.
-# Each rule's inputs include the calstudy sources its step imports (calstudy.pipeline.sources):
-# editing a module reruns exactly the jobs that run it.
+# Each rule's params include a digest of the calstudy sources its step imports (`code`,
+# calstudy.pipeline.sources.step_digest): editing a module reruns exactly the jobs that run it.
+# A digest, not the files as inputs: ~30 inputs per job cost the scheduler a stat of each after
+# every finished job (docs/pipeline.md).
 
 import json
 
@@ -20,7 +22,7 @@ from calstudy.pipeline import settings
 from calstudy.pipeline.config import ConfigError, check_config, read_yaml
 from calstudy.pipeline.provenance import CONFIGFILES_ENV
 from calstudy.physics.variants import variant_module
-from calstudy.pipeline.sources import display_path, module_sources, step_sources
+from calstudy.pipeline.sources import display_path, step_digest
 
 #: The repository (where docs/, workflow/ and config/ live), whatever the working directory.
 REPO = os.path.normpath(os.path.join(workflow.current_basedir.get_path_or_uri(secret_free=True), "..", ".."))
@@ -85,7 +87,6 @@ REPORT_EXTRA_INPUTS = {}
 def report_inputs(wildcards) -> dict:
     """Inputs of the report, by name; ``REPORT_EXTRA_INPUTS`` (filled by later stages) is merged in."""
     inputs = {
-        "code": step_sources("report"),
         "nominal": [f"results/nominal/{m}.nc" for m in NOMINAL_MODELS],
         "linear": [f"results/linear/{s}.nc" for s in SWEEPS],
         "grids": [f"results/grid/{s}.nc" for s in SWEEPS],
@@ -123,10 +124,7 @@ def verify_round_folders(model: str, rounds: range) -> list[str]:
 # Hypotheses (hypotheses.smk): the variant modules a combination applies are part of its inputs.
 
 
-def hypothesis_sources(wildcards) -> list[str]:
-    """The step's import closure and the sources of the variant modules the combination applies."""
+def hypothesis_digest(wildcards) -> str:
+    """The digest of the step's import closure and of the variant modules the combination applies."""
     names = [] if wildcards.combination == "faithful" else wildcards.combination.split("+")
-    files = set(step_sources("hypotheses"))
-    for name in names:
-        files.update(display_path(p) for p in module_sources(variant_module(name)))
-    return sorted(files)
+    return step_digest("hypotheses", [variant_module(name) for name in names])

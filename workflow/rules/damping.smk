@@ -17,11 +17,10 @@ localrules:
 
 
 rule damping:
-    input:
-        code=step_sources("damping"),
     output:
         "results/damping/{damping_case}.nc",
     params:
+        code=step_digest("damping"),
         settings=lambda wildcards: settings.as_json(settings.damping(config, wildcards.damping_case)),
     threads: 1
     log:
@@ -37,10 +36,11 @@ rule damping:
 
 rule damping_figure:
     input:
-        code=step_sources("damping_figure"),
         datasets=expand("results/damping/{damping_case}.nc", damping_case=DAMPING_CASES),
     output:
         png=report("reports/damping.png", caption="../report/damping.rst", category="8. Sec. 2: coincidence and damping"),
+    params:
+        code=step_digest("damping_figure"),
     threads: 1
     log:
         "logs/damping/figure.log",
@@ -55,10 +55,11 @@ rule damping_figure:
 
 rule damping_summary:
     input:
-        code=step_sources("damping_summary"),
         datasets=expand("results/damping/{damping_case}.nc", damping_case=DAMPING_CASES),
     output:
         md="reports/damping.md",
+    params:
+        code=step_digest("damping_summary"),
     threads: 1
     log:
         "logs/damping/summary.log",

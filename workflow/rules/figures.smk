@@ -11,12 +11,12 @@ localrules:
 
 rule paper_figure:
     input:
-        code=step_sources("figure"),
         linear=paper_figure_data,
     output:
         png=report("reports/figure{n}.png", caption="../report/paper_figure.rst", category="1. The paper's Figures 6-8"),
         vector="reports/figure{n}.svg",
     params:
+        code=step_digest("figure"),
         kind=lambda wildcards: f"figure{wildcards.n}",
         settings=settings.as_json(settings.figure(config)),
     threads: 1
@@ -33,7 +33,6 @@ rule paper_figure:
 
 rule stability_map:
     input:
-        code=step_sources("figure"),
         linear="results/linear/{sweep}.nc",
     output:
         png=report(
@@ -44,6 +43,7 @@ rule stability_map:
         ),
         vector="reports/stability_map_{sweep}.svg",
     params:
+        code=step_digest("figure"),
         kind="stability_map",
         settings=settings.as_json(settings.figure(config)),
     threads: 1
@@ -60,7 +60,6 @@ rule stability_map:
 
 rule root_locus:
     input:
-        code=step_sources("figure"),
         linear="results/linear/{sweep}.nc",
     output:
         png=report(
@@ -71,6 +70,7 @@ rule root_locus:
         ),
         vector="reports/sweep_{sweep}.svg",
     params:
+        code=step_digest("figure"),
         kind="sweep",
         settings=settings.as_json(settings.figure(config)),
     threads: 1

@@ -3,11 +3,10 @@
 
 
 rule grid:
-    input:
-        code=step_sources("grid"),
     output:
         "results/grid/{sweep}.nc",
     params:
+        code=step_digest("grid"),
         settings=lambda wildcards: settings.as_json(settings.grid(config, wildcards.sweep)),
     threads: 1
     log:

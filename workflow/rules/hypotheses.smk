@@ -1,7 +1,7 @@
 # Issue 9: the hypothesis table (calstudy.studies.hypotheses). The variant combination is a
 # dimension of the linear stage: one job per combination, results/hypotheses/{combination}.nc,
-# whose inputs are the step's own import closure plus the sources of exactly the variant modules
-# it applies (calstudy.pipeline.sources on calstudy.physics.variants.variant_module), so editing
+# whose params carry a digest of the step's own import closure plus the sources of exactly the variant
+# modules it applies (calstudy.pipeline.sources on calstudy.physics.variants.variant_module), so editing
 # one variant reruns only its combinations (tests/test_hypotheses_dag.py). Then the merge (NetCDF
 # and CSV, ranked), the figure (Figures 6-8 of the best or closest beside the faithful model) and
 # the report section (REPORT_EXTRA_INPUTS).
@@ -21,11 +21,10 @@ localrules:
 
 
 rule hypotheses:
-    input:
-        code=hypothesis_sources,
     output:
         "results/hypotheses/{combination}.nc",
     params:
+        code=hypothesis_digest,
         settings=lambda wildcards: settings.as_json(settings.hypotheses(config, wildcards.combination)),
     threads: 1
     log:
@@ -41,12 +40,12 @@ rule hypotheses:
 
 rule hypotheses_merge:
     input:
-        code=step_sources("hypotheses_merge"),
         datasets=expand("results/hypotheses/{combination}.nc", combination=HYPOTHESES),
     output:
         nc="results/hypotheses.nc",
         csv="reports/hypotheses.csv",
     params:
+        code=step_digest("hypotheses_merge"),
         settings=settings.as_json(settings.hypotheses_merge(config)),
     threads: 1
     log:
@@ -62,12 +61,12 @@ rule hypotheses_merge:
 
 rule hypotheses_figure:
     input:
-        code=step_sources("hypotheses_figure"),
         dataset="results/hypotheses.nc",
     output:
         png="reports/hypotheses.png",
         vector="reports/hypotheses.svg",
     params:
+        code=step_digest("hypotheses_figure"),
         settings=settings.as_json(settings.figure(config)),
     threads: 1
     log:
@@ -83,10 +82,11 @@ rule hypotheses_figure:
 
 rule hypotheses_summary:
     input:
-        code=step_sources("hypotheses_summary"),
         dataset="results/hypotheses.nc",
     output:
         md="reports/hypotheses.md",
+    params:
+        code=step_digest("hypotheses_summary"),
     threads: 1
     log:
         "logs/hypotheses/summary.log",

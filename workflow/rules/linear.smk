@@ -8,11 +8,11 @@
 
 rule linear_chunk:
     input:
-        code=step_sources("linear_chunk"),
         grid="results/grid/{sweep}.nc",
     output:
         temp("results/linear/{sweep}/chunk_{chunk}.nc"),
     params:
+        code=step_digest("linear_chunk"),
         chunks=lambda wildcards: PLAN.chunk_count(config, wildcards.sweep),
     threads: 1
     log:
@@ -28,12 +28,12 @@ rule linear_chunk:
 
 rule linear:
     input:
-        code=step_sources("linear"),
         grid="results/grid/{sweep}.nc",
         chunks=chunk_files,
     output:
         "results/linear/{sweep}.nc",
     params:
+        code=step_digest("linear"),
         compute=lambda wildcards: PLAN.chunk_count(config, wildcards.sweep) == 1,
     threads: 1
     log:

@@ -7,11 +7,10 @@ localrules:
 
 
 rule nominal:
-    input:
-        code=step_sources("nominal"),
     output:
         [f"results/nominal/{m}.nc" for m in NOMINAL_MODELS],
     params:
+        code=step_digest("nominal"),
         models=NOMINAL_MODELS,
         settings=settings.as_json(settings.nominal(config, NOMINAL_MODELS)),
     threads: 1

@@ -15,6 +15,7 @@ rule report_html:
     output:
         "reports/index.html",
     params:
+        code=step_digest("report"),
         settings=settings.as_json(settings.report(config)),
         extra=lambda wildcards: list(REPORT_EXTRA_INPUTS),  # ordered by the step (SECTION_ORDER)
     threads: 1

@@ -41,12 +41,11 @@ wildcard_constraints:
 
 
 rule verification_batch:
-    input:
-        code=step_sources("verify"),
     output:
         table=temp("results/verification/{model}/batch{batch}.nc"),
         trajectories=temp(directory("results/verification/{model}/batch{batch}")),
     params:
+        code=step_digest("verify"),
         settings=verify_settings,
         batches=lambda wildcards: VERIFY_BATCHES[wildcards.model],
     threads: 1
@@ -63,12 +62,12 @@ rule verification_batch:
 
 rule verification_refine:
     input:
-        code=step_sources("verify"),
         tables=verify_batch_tables,
         earlier=lambda wildcards: verify_round_folders(wildcards.model, range(1, int(wildcards.round))),
     output:
         trajectories=temp(directory("results/verification/{model}/round{round}_slot{slot}")),
     params:
+        code=step_digest("verify"),
         settings=verify_settings,
     threads: 1
     log:
@@ -84,7 +83,6 @@ rule verification_refine:
 
 rule verify:
     input:
-        code=step_sources("verify"),
         tables=verify_batch_tables,
         parts=lambda wildcards: [p[: -len(".nc")] for p in verify_batch_tables(wildcards)],
         rounds=lambda wildcards: (
@@ -94,6 +92,7 @@ rule verify:
         table="results/verification/{model}.nc",
         trajectories=directory("results/trajectories/{model}"),
     params:
+        code=step_digest("verify"),
         settings=verify_settings,
     threads: 1
     log:
@@ -109,11 +108,12 @@ rule verify:
 
 rule verification_table:
     input:
-        code=step_sources("verification_table"),
         tables=expand("results/verification/{model}.nc", model=VERIFY_MODELS),
     output:
         csv=report("reports/verification.csv", caption="../report/verification.rst", category="4. Nonlinear verification"),
         nc="results/verification.nc",
+    params:
+        code=step_digest("verification_table"),
     threads: 1
     log:
         "logs/verify/table.log",
@@ -128,10 +128,11 @@ rule verification_table:
 
 rule verification_figure:
     input:
-        code=step_sources("verification_figure"),
         tables=expand("results/verification/{model}.nc", model=VERIFY_MODELS),
     output:
         png=report("reports/verification.png", caption="../report/verification.rst", category="4. Nonlinear verification"),
+    params:
+        code=step_digest("verification_figure"),
     threads: 1
     log:
         "logs/verify/figure.log",
@@ -146,10 +147,11 @@ rule verification_figure:
 
 rule verification_summary:
     input:
-        code=step_sources("verification_summary"),
         tables=expand("results/verification/{model}.nc", model=VERIFY_MODELS),
     output:
         md="reports/verification.md",
+    params:
+        code=step_digest("verification_summary"),
     threads: 1
     log:
         "logs/verify/summary.log",
@@ -163,12 +165,11 @@ rule verification_summary:
 
 
 rule beyond:
-    input:
-        code=step_sources("beyond"),
     output:
         dataset="results/beyond/{case}.nc",
         trajectories=directory("results/trajectories/beyond_{case}"),
     params:
+        code=step_digest("beyond"),
         settings=lambda wildcards: settings.as_json(settings.beyond(config, wildcards.case)),
     threads: 1
     log:
@@ -184,10 +185,11 @@ rule beyond:
 
 rule beyond_figure:
     input:
-        code=step_sources("beyond_figure"),
         dataset="results/beyond/{case}.nc",
     output:
         png=report("reports/beyond_{case}.png", caption="../report/beyond.rst", category="5. Beyond the linear range"),
+    params:
+        code=step_digest("beyond_figure"),
     threads: 1
     log:
         "logs/beyond/{case}_figure.log",
@@ -202,11 +204,11 @@ rule beyond_figure:
 
 rule beyond_summary:
     input:
-        code=step_sources("beyond_summary"),
         dataset="results/beyond/{case}.nc",
     output:
         md="reports/beyond_{case}.md",
     params:
+        code=step_digest("beyond_summary"),
         settings=lambda wildcards: settings.as_json(settings.beyond_summary(config, wildcards.case)),
     threads: 1
     log:
@@ -221,11 +223,10 @@ rule beyond_summary:
 
 
 rule scan:
-    input:
-        code=step_sources("scan"),
     output:
         "results/scan/{model}.nc",
     params:
+        code=step_digest("scan"),
         settings=settings.as_json(settings.scan(config)),
     threads: 1
     log:
@@ -240,12 +241,11 @@ rule scan:
 
 
 rule mechanism:
-    input:
-        code=step_sources("mechanism"),
     output:
         contributions="results/mechanism/{model}_contributions.nc",
         sensitivities="results/mechanism/{model}_sensitivities.nc",
     params:
+        code=step_digest("mechanism"),
         settings=lambda wildcards: settings.as_json(settings.mechanism(config, wildcards.model)),
     threads: 1
     log:
@@ -261,10 +261,11 @@ rule mechanism:
 
 rule scan_figure:
     input:
-        code=step_sources("scan_figure"),
         scans=expand("results/scan/{model}.nc", model=SCAN_MODELS),
     output:
         png=report("reports/scan.png", caption="../report/scan.rst", category="6. Where the model self-excites"),
+    params:
+        code=step_digest("scan_figure"),
     threads: 1
     log:
         "logs/summaries/scan_figure.log",
@@ -279,13 +280,14 @@ rule scan_figure:
 
 rule nonlinear_summaries:
     input:
-        code=step_sources("nonlinear_summaries"),
         scans=expand("results/scan/{model}.nc", model=SCAN_MODELS),
         contributions=expand("results/mechanism/{model}_contributions.nc", model=MECHANISM_MODELS),
         sensitivities=expand("results/mechanism/{model}_sensitivities.nc", model=MECHANISM_MODELS),
     output:
         scan_md="reports/scan.md",
         mechanism_md="reports/mechanism.md",
+    params:
+        code=step_digest("nonlinear_summaries"),
     threads: 1
     log:
         "logs/summaries/nonlinear.log",

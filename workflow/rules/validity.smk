@@ -11,11 +11,10 @@ localrules:
 
 
 rule valid_search:
-    input:
-        code=step_sources("valid_search"),
     output:
         "results/validity/{model}.nc",
     params:
+        code=step_digest("valid_search"),
         settings=lambda wildcards: settings.as_json(settings.valid_search(config, wildcards.model)),
     threads: 1
     log:
@@ -30,11 +29,10 @@ rule valid_search:
 
 
 rule tuning:
-    input:
-        code=step_sources("tuning"),
     output:
         "results/validity/tuning_{sweep}.nc",
     params:
+        code=step_digest("tuning"),
         settings=lambda wildcards: settings.as_json(settings.tuning(config, wildcards.sweep)),
     threads: 1
     log:
@@ -50,12 +48,13 @@ rule tuning:
 
 rule validity_summary:
     input:
-        code=step_sources("validity_summary"),
         searches=expand("results/validity/{model}.nc", model=VALIDITY_MODELS),
         tunings=expand("results/validity/tuning_{sweep}.nc", sweep=TUNED_SWEEPS),
     output:
         md="reports/validity.md",
         png=report("reports/validity.png", caption="../report/validity.rst", category="7. Validity"),
+    params:
+        code=step_digest("validity_summary"),
     threads: 1
     log:
         "logs/validity/summary.log",

@@ -13,13 +13,23 @@ each rule's inputs: an edit of a module reruns exactly the jobs whose step impor
 from __future__ import annotations
 
 import ast
+import hashlib
 import os
+from collections.abc import Iterable
 from functools import cache
 from pathlib import Path
 
 import calstudy
 
-__all__ = ["display_path", "module_file", "module_imports", "module_sources", "step_sources"]
+__all__ = [
+    "display_path",
+    "module_file",
+    "module_imports",
+    "module_sources",
+    "source_digest",
+    "step_digest",
+    "step_sources",
+]
 
 #: Where the imported calstudy package lives.
 PACKAGE = Path(calstudy.__file__).resolve().parent
@@ -112,3 +122,40 @@ def step_sources(step: str) -> list[str]:
     others absolute (an installed package).
     """
     return [display_path(p) for p in module_sources(f"calstudy.pipeline.steps.{step}")]
+
+
+@cache
+def _file_digest(path: Path, mtime_ns: int, size: int) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def source_digest(files: Iterable[str | os.PathLike[str]]) -> str:
+    """SHA-256 over the contents of ``files`` and their paths within the package (order-free).
+
+    The workflow puts a step's digest into each rule's ``params`` (``code``): Snakemake reruns a
+    job whose params changed, so an edit of any module the step runs reruns it, while a moved
+    clone or a touched file (same content) reruns nothing. The files themselves are not inputs:
+    ~30 source files per job cost Snakemake's scheduler a stat of each after every finished job.
+    """
+    entries = []
+    for f in files:
+        path = Path(f).resolve()
+        stat = path.stat()
+        try:
+            name = str(path.relative_to(PACKAGE))
+        except ValueError:
+            name = str(path)
+        entries.append(f"{name} {_file_digest(path, stat.st_mtime_ns, stat.st_size)}")
+    return hashlib.sha256("\n".join(sorted(entries)).encode()).hexdigest()
+
+
+def step_digest(step: str, extra_modules: Iterable[str] = ()) -> str:
+    """:func:`source_digest` of the sources step ``calstudy.pipeline.steps.<step>`` runs (and of ``extra_modules``').
+
+    >>> step_digest("grid") == step_digest("grid") != step_digest("figure")
+    True
+    """
+    files = set(module_sources(f"calstudy.pipeline.steps.{step}"))
+    for module in extra_modules:
+        files.update(module_sources(module))
+    return source_digest(files)

@@ -2,7 +2,7 @@
 
 Snakemake's scripts (``workflow/scripts/<step>.py``) and ``calstudy run STEP`` call the same
 function. A step module imports only what its step runs: the workflow makes the sources of
-that import closure (:func:`calstudy.pipeline.sources.step_sources`) inputs of the rule.
+that import closure a digest in the rule's params (:func:`calstudy.pipeline.sources.step_digest`).
 
 This ``__init__`` imports nothing.
 """

@@ -37,7 +37,7 @@ include: "workflow/rules/targets.smk"
 rule reports:
     input:
         "reports/index.html",
-        unpack(study_outputs),
+        unpack(reports_inputs),
 
 
 include: "workflow/rules/report.smk"

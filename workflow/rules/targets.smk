@@ -2,11 +2,37 @@
 # The lists use the config-derived names of the included stage files (SWEEPS, VERIFY_MODELS,
 # DAMPING_CASES, ...), read lazily when the DAG is built, so this file can be included before them.
 
+import atexit
+
 from calstudy.data.netcdf import damaged_datasets
 from calstudy.pipeline import worker
 
-# the run's warm worker, started in onstart (below)
+# the run's warm worker, launched while the DAG is built and awaited in onstart (below); stopped
+# with the run, and at exit should the run end before onstart (nothing to do)
 WORKER: dict = {}
+atexit.register(lambda: worker.stop(WORKER.pop("server", None)))
+
+
+def _launch_worker(force: bool = False):
+    """Start the run's warm worker (calstudy.pipeline.worker) without waiting: its imports overlap the DAG build.
+
+    Called from the target's input function (the executor is known by then) for a local run that
+    executes jobs; onstart waits for it (or starts it, for another target). A run with nothing to
+    do never reaches onstart: the worker then exits with Snakemake (it watches its parent).
+    """
+    if "server" in WORKER and not force:
+        return WORKER["server"]
+    if force or (workflow.local_exec and workflow.is_main_process and not workflow.dryrun and not workflow.touch):
+        os.makedirs("logs", exist_ok=True)
+        WORKER["server"] = worker.launch(log="logs/worker.log")
+        return WORKER["server"]
+    return None
+
+
+def reports_inputs(wildcards) -> dict:
+    """The target's inputs (:func:`study_outputs`); asked for while the DAG is built, it also launches the worker."""
+    _launch_worker()
+    return study_outputs(wildcards)
 
 
 def study_outputs(wildcards) -> dict:
@@ -55,8 +81,7 @@ onstart:
     # The run's warm worker (calstudy.pipeline.worker): the jobs' imports paid once. Local runs only:
     # a SLURM job must run where SLURM put it, so with any other executor the jobs start cold.
     if workflow.local_exec and workflow.is_main_process:
-        os.makedirs("logs", exist_ok=True)
-        WORKER["server"] = worker.start(log="logs/worker.log")
+        WORKER["server"] = worker.ready(WORKER.get("server") or _launch_worker(force=True))
 
 
 # The worker stops with the run (and by itself should Snakemake be killed).

@@ -3,7 +3,8 @@
 Every job of the pipeline is a Python process that imports numpy, scipy, xarray, netCDF4,
 matplotlib and loads the compiled nip-force kernels (about a second) before it does its work,
 which is often shorter than that; a run of the default study has about 150 such jobs. So the
-workflow's ``onstart`` starts one **server** per run (:func:`start`), a process that imports
+workflow starts one **server** per run (:func:`launch` while the DAG is built, :func:`ready` in
+``onstart``), a process that imports
 every calstudy module and loads the kernels once, and every script in ``workflow/scripts``
 begins with ``delegate(snakemake, __file__)``. :func:`delegate` hands the job to the server,
 which forks; the fork takes the job's working directory, environment, standard streams (passed
@@ -45,7 +46,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-__all__ = ["ADDRESS_ENV", "Server", "delegate", "serve", "start", "stop"]
+__all__ = ["ADDRESS_ENV", "Server", "delegate", "launch", "ready", "serve", "start", "stop"]
 
 #: Environment variable naming the server's socket (set for the jobs by :func:`start`); ``0`` disables.
 ADDRESS_ENV = "CALSTUDY_WORKER"
@@ -116,11 +117,12 @@ class Server:
     address: str
 
 
-def start(log: str | os.PathLike[str] | None = None, timeout: float = 120.0) -> Server | None:
-    """Start a server for this process's jobs and announce it in :data:`ADDRESS_ENV`; None if it did not come up.
+def launch(log: str | os.PathLike[str] | None = None) -> Server | None:
+    """Start a server process for this process's jobs without waiting for it (:func:`ready` waits).
 
-    The server imports every calstudy module and loads the compiled kernels before it listens,
-    so the first jobs already find it warm. ``log`` receives its output.
+    The server imports every calstudy module and loads the compiled kernels before it listens;
+    launched while Snakemake still builds the DAG, that happens on the other core. ``log``
+    receives its output. None if :data:`ADDRESS_ENV` is ``0``.
     """
     if os.environ.get(ADDRESS_ENV) == "0":
         return None
@@ -137,17 +139,29 @@ def start(log: str | os.PathLike[str] | None = None, timeout: float = 120.0) -> 
     )
     if log:
         out.close()
+    return Server(process, address)
+
+
+def ready(server: Server | None, timeout: float = 120.0) -> Server | None:
+    """Wait until ``server`` listens and announce it in :data:`ADDRESS_ENV`; None (and stopped) if it did not come up."""
+    if server is None:
+        return None
     deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline and process.poll() is None:
-        if os.path.exists(address):
-            os.environ[ADDRESS_ENV] = address
-            return Server(process, address)
-        time.sleep(0.05)
+    while time.monotonic() < deadline and server.process.poll() is None:
+        if os.path.exists(server.address):
+            os.environ[ADDRESS_ENV] = server.address
+            return server
+        time.sleep(0.02)
     with contextlib.suppress(ProcessLookupError):
-        process.kill()
-    process.wait()
-    _cleanup(address)
+        server.process.kill()
+    server.process.wait()
+    _cleanup(server.address)
     return None
+
+
+def start(log: str | os.PathLike[str] | None = None, timeout: float = 120.0) -> Server | None:
+    """:func:`launch` and :func:`ready`: a listening server announced in :data:`ADDRESS_ENV`, or None."""
+    return ready(launch(log), timeout)
 
 
 def stop(server: Server | None) -> None:

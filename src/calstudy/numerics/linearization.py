@@ -318,13 +318,43 @@ def numerical_jacobians(
     """
     n = len(model.dofs)
     shape = p.shape
+    at_steady_state = z0 is None
     z0 = np.zeros((*shape, 2 * n)) if z0 is None else np.broadcast_to(np.asarray(z0, dtype=float), (*shape, 2 * n))
     if exponents is None:
         ref = model.parameters(p.point((0,) * len(shape))) if shape else p
         exponents = _choose_exponents(model, ref, z0[(0,) * len(shape)])
+    distinct = _distinct_points(model, p) if at_steady_state else None
+    if distinct is not None:  # points that differ in the bearing damping only: one evaluation each
+        sub, inverse = distinct
+        dq, dqdot, eq, eqdot = numerical_jacobians(model, sub, exponents=exponents)
+        return tuple(np.reshape(a[inverse], (*shape, *a.shape[1:])) for a in (dq, dqdot, eq, eqdot))  # type: ignore[return-value]
     steps = _scales(model, p) * 10.0 ** -np.asarray(exponents)
     jac, err = _central(model, p, z0, steps, edge_steps(model, p, z0))
     return jac[..., :n], jac[..., n:], err[..., :n], err[..., n:]
+
+
+def _distinct_points(model: NipModel, p: Parameters) -> tuple[Parameters, np.ndarray] | None:
+    """The points of a sweep that differ in more than the bearing damping, and each point's index among them.
+
+    The nip forces do not read the bearing dampings (:attr:`NipModel.bearing_damping_keys`), so
+    their Jacobians at the steady state are the same at points that differ only there (a damping
+    sweep: one point). Returns the distinct points (flat, in order of first occurrence) and the
+    flat index of each point's distinct one; None if every point is distinct.
+    """
+    if not p.shape or not model.bearing_damping_keys:
+        return None
+    size = int(np.prod(p.shape))
+    flat = {k: np.broadcast_to(np.asarray(p[k], dtype=float), p.shape).reshape(size) for k in p}
+    rows = np.stack([v for k, v in flat.items() if k not in model.bearing_damping_keys], axis=-1)
+    _, first, inverse = np.unique(rows, axis=0, return_index=True, return_inverse=True)
+    if len(first) == size:
+        return None
+    order = np.argsort(first)
+    rank = np.empty_like(order)
+    rank[order] = np.arange(len(order))
+    picks = first[order]
+    sub = model.parameters({k: (v[picks] if np.ndim(p[k]) else p[k]) for k, v in flat.items()})
+    return sub, rank[np.ravel(inverse)]
 
 
 def jacobian_method(model: NipModel, method: str = "auto", exponents: np.ndarray | None = None) -> str:

@@ -247,6 +247,10 @@ class NipModel(ABC):
     has_friction: ClassVar[bool]
     #: Keys that enter only the premises (:mod:`calstudy.physics.premises`), not the equations of motion.
     premise_keys: ClassVar[tuple[str, ...]]
+    #: The bearing dampings (the diagonal of ``D_b``): they enter the equations of motion, never the nip
+    #: forces (``tests/test_linearization.py`` checks it for every model and variant), so a sweep over them
+    #: needs the nip Jacobians once (:func:`calstudy.numerics.linearization.numerical_jacobians`).
+    bearing_damping_keys: ClassVar[tuple[str, ...]] = ()
 
     # -- parameters ----------------------------------------------------------
     def parameters(self, overrides: Mapping[str, Any] | None = None, /, **kwargs: Any) -> Parameters:
@@ -451,6 +455,7 @@ def _fmt(value: Any) -> str:
 
 
 class _SingleRoller(NipModel):
+    bearing_damping_keys = ("dx", "dy")
     dofs = ("x", "y")
     radius_keys = ("r",)
     slip_keys = ("slip",)
@@ -460,7 +465,7 @@ class _SingleRoller(NipModel):
             return [p.m, p.m]
         if kind == "k":
             return [p.kx, p.ky]
-        return [p.dx, p.dy]
+        return [p[k] for k in self.bearing_damping_keys]
 
     def _generalized(self, state: NipState) -> np.ndarray:
         face = state.faces[0]
@@ -551,6 +556,7 @@ class SingleStick(_SingleRoller):
 
 
 class _TwoRollers(NipModel):
+    bearing_damping_keys = ("d1x", "d1y", "d2x", "d2y")
     dofs = ("x1", "y1", "x2", "y2")
     radius_keys = ("r1", "r2")
     slip_keys = ("slip1", "slip2")
@@ -560,7 +566,7 @@ class _TwoRollers(NipModel):
             return [p.m1, p.m1, p.m2, p.m2]
         if kind == "k":
             return [p.k1x, p.k1y, p.k2x, p.k2y]
-        return [p.d1x, p.d1y, p.d2x, p.d2y]
+        return [p[k] for k in self.bearing_damping_keys]
 
     def _geometry(self, p: Parameters, q: np.ndarray):
         return two_roller_nip(p.r1, p.r2, p.h0, p.h1, q[..., 0], q[..., 1], q[..., 2], q[..., 3])

@@ -279,6 +279,11 @@ class FreeSpin(NipModel):
         """The wrapped model's scales (also used, per radian and rad/s, for ``θ`` and ``θ̇``)."""
         return self.base.state_scales(p)
 
+    @property
+    def bearing_damping_keys(self) -> tuple[str, ...]:  # type: ignore[override]
+        """The base model's: the variant's nip forces read no bearing damping either."""
+        return self.base.bearing_damping_keys
+
     def _diag(self, p: Parameters, kind: str) -> list[Any]:
         extra = {"m": p[self.inertia_key], "k": 0.0, "d": 0.0}[kind]
         return [*self.base._diag(p, kind), extra]

@@ -157,5 +157,10 @@ class TransitLag(NipModel):
         """The wrapped model's scales."""
         return self.base.state_scales(p)
 
+    @property
+    def bearing_damping_keys(self) -> tuple[str, ...]:  # type: ignore[override]
+        """The base model's: the variant's nip forces read no bearing damping either."""
+        return self.base.bearing_damping_keys
+
     def _diag(self, p: Parameters, kind: str) -> list[Any]:
         return self.base._diag(p, kind)

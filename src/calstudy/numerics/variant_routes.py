@@ -46,7 +46,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
-from calstudy.numerics.eigen import Eigenanalysis
+from calstudy.numerics.eigen import Eigenanalysis, _ggev
 from calstudy.numerics.linearization import LinearSystem, linearize
 from calstudy.physics.models import NipModel
 from calstudy.physics.parameters import Parameters
@@ -192,7 +192,8 @@ def _pencil_roots(ds: DelaySystem) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     row, col = _scaling(ds)
     a = row[..., :, None] * (ds.A0 + ds.A1) * col[..., None, :]
     b = row[..., :, None] * ds.B * col[..., None, :]
-    lam, left, right = scipy.linalg.eig(a, b, left=True, right=True)
+    # a stack of pencils: one ggev call each without scipy's per-pencil wrapper (eigen._ggev: the same eigenvalues)
+    lam, left, right = _ggev(a, b) if a.ndim > 2 else scipy.linalg.eig(a, b, left=True, right=True)
     return lam, col[..., :, None] * right, row[..., :, None] * left
 
 

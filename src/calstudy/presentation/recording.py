@@ -140,6 +140,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import pyarrow as pa
 import rerun as rr
 import rerun.blueprint as rrb
 import xarray as xr
@@ -494,14 +495,59 @@ def _time_index(t: np.ndarray) -> rr.TimeColumn:
     return rr.TimeColumn(TIMELINE, duration=ns.astype("timedelta64[ns]"))
 
 
+class _Column:
+    """A component column built as an Arrow array here (``rr.send_columns`` reads these two methods only).
+
+    Rerun's own conversion (``rr.LineStrips2D.columns`` and the like) goes strip by strip through Python;
+    these columns hold the same Arrow data types (rerun's component batch types, listed per row as
+    ``rr.ComponentColumn`` does), built from whole numpy arrays at once (``tests/test_recording.py``
+    compares them with rerun's own columns).
+    """
+
+    def __init__(self, descriptor: rr.ComponentDescriptor, batch: pa.Array, row_lengths: np.ndarray | int | None = None) -> None:
+        n = len(batch)
+        if row_lengths is None:
+            offsets = np.arange(n + 1, dtype=np.int32)
+        elif isinstance(row_lengths, int | np.integer):
+            offsets = np.arange(0, n + 1, int(row_lengths), dtype=np.int32)
+        else:
+            offsets = np.r_[0, np.cumsum(row_lengths)].astype(np.int32)
+        if offsets[-1] != n:
+            raise ValueError(f"row lengths sum to {offsets[-1]}, the batch has {n} items")
+        self._descriptor = descriptor
+        self._array = pa.ListArray.from_arrays(pa.array(offsets, type=pa.int32()), batch)
+
+    def component_descriptor(self) -> rr.ComponentDescriptor:
+        return self._descriptor
+
+    def as_arrow_array(self) -> pa.Array:
+        return self._array
+
+
+_VEC2 = rr.components.Position2DBatch._ARROW_DATATYPE
+_STRIP2 = rr.components.LineStrip2DBatch._ARROW_DATATYPE
+
+
+def _vec2_array(points: np.ndarray) -> pa.Array:
+    """Arrow array of 2D points ``(..., 2)`` as float32 (Rerun's ``Vec2D``: ``Position2D``, ``LineStrip2D``'s points)."""
+    flat = np.ascontiguousarray(points, dtype=np.float32).reshape(-1)
+    return pa.FixedSizeListArray.from_arrays(pa.array(flat, type=pa.float32()), type=_VEC2)
+
+
+def _strips_array(points: np.ndarray, lengths: np.ndarray) -> pa.Array:
+    """Arrow ``LineStrip2D`` batch: the points ``(N, 2)`` cut into strips of ``lengths`` points."""
+    offsets = np.r_[0, np.cumsum(lengths)].astype(np.int32)
+    return pa.ListArray.from_arrays(pa.array(offsets, type=pa.int32()), _vec2_array(points), type=_STRIP2)
+
+
 def _send_scalars(rec: rr.RecordingStream, entity: str, t: np.ndarray, values: np.ndarray) -> None:
     """Log ``values`` ``(T, m)`` (float64, as given) at times ``t`` as ``m`` series of one entity."""
     values = np.asarray(values, dtype=np.float64)
     if len(t) == 0:
         return
-    n_t, m = values.shape
-    columns = rr.Scalars.columns(scalars=values.reshape(-1))
-    rec.send_columns(entity, indexes=[_time_index(t)], columns=columns.partition([m] * n_t) if m > 1 else columns)
+    m = values.shape[1]
+    column = _Column(rr.Scalars.descriptor_scalars(), pa.array(values.reshape(-1), type=pa.float64()), m)
+    rec.send_columns(entity, indexes=[_time_index(t)], columns=[column])
 
 
 class RecordingWriter:
@@ -825,30 +871,38 @@ def _log_frames(rec: rr.RecordingStream, sc: Scene, rows: slice) -> None:
         "rollers/circles",
         indexes=[index],
         columns=[
-            *rr.Ellipses2D.columns(centers=_screen(rv.centres[rows]).reshape(-1, 2)).partition([k] * n_t),
-            *rr.LineStrips2D.columns(strips=_screen(rv.line_of_centres[rows])),
+            _Column(rr.Ellipses2D.descriptor_centers(), _vec2_array(_screen(rv.centres[rows])), k),
+            _Column(rr.LineStrips2D.descriptor_strips(), _strips_array(_screen(rv.line_of_centres[rows]).reshape(-1, 2),
+                                                                       np.full(n_t, rv.line_of_centres.shape[2]))),
         ],
     )
-    paper = _screen(nv.paper[rows], y)
-    surfaces = _screen(nv.surfaces[rows], y)
-    marks = _screen(nv.nip_marks[rows], y)
-    strips = []
-    for i in range(n_t):
-        strips += [paper[i], *surfaces[i], *marks[i]]
+    # per frame, the strips in the order of the static labels: paper outline, roller surfaces, nip entry, narrowest point
+    paper = _screen(nv.paper[rows], y)  # (T, P, 2)
+    surfaces = _screen(nv.surfaces[rows], y)  # (T, k, A, 2)
+    marks = _screen(nv.nip_marks[rows], y)  # (T, 2, 2, 2)
+    points = np.concatenate([paper.reshape(n_t, -1, 2), surfaces.reshape(n_t, -1, 2), marks.reshape(n_t, -1, 2)], axis=1)
+    lengths = [paper.shape[1]] + [surfaces.shape[2]] * k + [marks.shape[2]] * marks.shape[1]
     rec.send_columns(
-        "nip/lines", indexes=[index], columns=rr.LineStrips2D.columns(strips=strips).partition([1 + k + 2] * n_t)
+        "nip/lines",
+        indexes=[index],
+        columns=[_Column(rr.LineStrips2D.descriptor_strips(), _strips_array(points.reshape(-1, 2), np.tile(lengths, n_t)),
+                         len(lengths))],
     )
     points = nv.sticking[rows]  # (T, k, 2), NaN where a roller has no sticking point
     present = np.all(np.isfinite(points), axis=-1)
     if np.any(present):
-        colours = np.array([_ROLLER_COLOURS[r] for r in sc.layout.names], dtype=np.uint8)
-        counts = present.sum(axis=1).astype(np.int32)
+        rgb = np.array([_ROLLER_COLOURS[r] for r in sc.layout.names], dtype=np.uint32)
+        rgba = (rgb[:, 0] << 24) | (rgb[:, 1] << 16) | (rgb[:, 2] << 8) | np.uint32(255)  # Rerun's Color: 0xRRGGBBAA
+        counts = present.sum(axis=1)
         rec.send_columns(
             "nip/sticking",
             indexes=[index],
-            columns=rr.Points2D.columns(
-                positions=_screen(points[present], y), colors=np.broadcast_to(colours, (n_t, k, 3))[present]
-            ).partition(counts),
+            columns=[
+                _Column(rr.Points2D.descriptor_positions(), _vec2_array(_screen(points[present], y)), counts),
+                _Column(rr.Points2D.descriptor_colors(),
+                        pa.array(np.broadcast_to(rgba, (n_t, k))[present], type=rr.components.ColorBatch._ARROW_DATATYPE),
+                        counts),
+            ],
         )
 
 

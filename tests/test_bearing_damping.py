@@ -83,3 +83,17 @@ def test_distinct_points_keep_the_first_occurrence_order():
     sys = linearize(m, p, method="numerical")
     dqdot = numerical_jacobians(m, p)[1]
     np.testing.assert_allclose(sys.D[:, 0, 0] + dqdot[:, 0, 0], np.asarray(p.d1x), rtol=1e-12)
+
+
+def test_remembered_exponents_are_the_ones_the_convergence_test_finds(monkeypatch):
+    # a damping sweep that starts at the nominal point reuses the nominal point's exponents
+    m = variant_model("two-roller", ["printed-eq15"])
+    p0 = m.parameters()
+    sweep = m.parameters({k: np.array([1.0, 0.5, 2.0]) * float(p0[k]) for k in m.bearing_damping_keys})
+    numerical_jacobians(m, p0)  # remembers the exponents at the nominal point
+    assert linearization._steady_state_exponents(m, sweep.point(0)) is not None
+    remembered = numerical_jacobians(m, sweep)
+    monkeypatch.setattr(linearization, "_steady_state_exponents", lambda model, point: None)
+    fresh = numerical_jacobians(m, sweep)
+    for a, b in zip(remembered, fresh, strict=True):
+        np.testing.assert_array_equal(a, b)

@@ -44,6 +44,7 @@ True
 
 from __future__ import annotations
 
+import weakref
 from dataclasses import dataclass
 
 import numpy as np
@@ -321,8 +322,13 @@ def numerical_jacobians(
     at_steady_state = z0 is None
     z0 = np.zeros((*shape, 2 * n)) if z0 is None else np.broadcast_to(np.asarray(z0, dtype=float), (*shape, 2 * n))
     if exponents is None:
-        ref = model.parameters(p.point((0,) * len(shape))) if shape else p
-        exponents = _choose_exponents(model, ref, z0[(0,) * len(shape)])
+        point = p.point((0,) * len(shape)) if shape else p.as_floats()
+        ref = model.parameters(point) if shape else p
+        exponents = _steady_state_exponents(model, point) if at_steady_state else None
+        if exponents is None:
+            exponents = _choose_exponents(model, ref, z0[(0,) * len(shape)])
+            if at_steady_state:
+                _remember_exponents(model, point, exponents)
     distinct = _distinct_points(model, p) if at_steady_state else None
     if distinct is not None:  # points that differ in the bearing damping only: one evaluation each
         sub, inverse = distinct
@@ -331,6 +337,28 @@ def numerical_jacobians(
     steps = _scales(model, p) * 10.0 ** -np.asarray(exponents)
     jac, err = _central(model, p, z0, steps, edge_steps(model, p, z0))
     return jac[..., :n], jac[..., n:], err[..., :n], err[..., n:]
+
+
+#: The convergence test's exponents at the steady state, per model object and nip point (the point's
+#: values but its bearing dampings): a damping sweep starts where the nominal point is, and a study
+#: linearises both with one model (calstudy.studies.hypotheses); the test is ~9 Jacobians at a point.
+_EXPONENTS: weakref.WeakKeyDictionary[NipModel, dict[tuple, np.ndarray]] = weakref.WeakKeyDictionary()
+
+
+def _nip_point_key(model: NipModel, point: dict[str, float]) -> tuple:
+    return tuple(sorted((k, v) for k, v in point.items() if k not in model.bearing_damping_keys))
+
+
+def _steady_state_exponents(model: NipModel, point: dict[str, float]) -> np.ndarray | None:
+    found = _EXPONENTS.get(model, {}).get(_nip_point_key(model, point))
+    return None if found is None else found.copy()
+
+
+def _remember_exponents(model: NipModel, point: dict[str, float], exponents: np.ndarray) -> None:
+    try:
+        _EXPONENTS.setdefault(model, {})[_nip_point_key(model, point)] = np.array(exponents)
+    except TypeError:  # a model that cannot be weakly referenced: no memory
+        pass
 
 
 def _distinct_points(model: NipModel, p: Parameters) -> tuple[Parameters, np.ndarray] | None:

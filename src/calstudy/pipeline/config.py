@@ -57,7 +57,12 @@ class ConfigError(ValueError):
     """An invalid configuration; the message names every offending key, its value and what is allowed."""
 
 
-class _StrictLoader(yaml.SafeLoader):
+#: libyaml's parser where PyYAML has it (about 10x faster than the pure-Python one: the schema and the
+#: config are read by every Snakemake start); the constructors, and so the checks below, are the same.
+_SafeBase: type = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
+class _StrictLoader(_SafeBase):  # type: ignore[misc, valid-type]
     """Safe YAML that refuses a key given twice in one mapping (instead of keeping the last)."""
 
 
@@ -171,7 +176,7 @@ def validate(config: dict[str, Any]) -> dict[str, Any]:
     ConfigError
         At the first schema violation, naming the key, the value and what is allowed.
     """
-    schema = yaml.safe_load(SCHEMA.read_text())
+    schema = yaml.load(SCHEMA.read_text(), Loader=_SafeBase)
     try:
         _default_filling_validator()(schema).validate(config)
     except jsonschema.ValidationError as exc:

@@ -131,11 +131,12 @@ In the pipeline, ``results/trajectories/<model>/*.rrd`` are written this way; op
 
 from __future__ import annotations
 
+import functools
 import json
 import math
 import os
 import uuid
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, fields, replace
 from pathlib import Path
 from typing import Any
 
@@ -627,6 +628,7 @@ class RecordingWriter:
         self._next_index = 0  # sample number of the next block's first sample
         self._last_slot = -1  # frame slot of the last 2D frame
         self._orbit: list[np.ndarray] = []
+        self._first_scene: Scene | None = None  # the scene of the first block, until its frames are logged
         self._styled: set[str] = set()
         self._runs = _Runs()
         self._contact_before = math.nan  # contact at the last sample logged
@@ -649,6 +651,7 @@ class RecordingWriter:
         if self.scene:
             sc: Scene | None = scene(block, exaggeration=self._exaggeration, thickness_scale=self._thickness_scale)
             self._thickness_scale = sc.nip.thickness_scale
+            self._first_scene = sc
             blueprint = _blueprint(block, sc)
         else:
             sc, blueprint = None, _check_blueprint(block)
@@ -691,9 +694,13 @@ class RecordingWriter:
             candidates, slots = candidates[first], slots[first]
             if len(slots):
                 self._last_slot = int(slots[-1])
+        first_scene, self._first_scene = self._first_scene, None
         if len(candidates):
-            frames = block.isel(time=candidates)
-            sc = scene(frames, exaggeration=self._exaggeration, thickness_scale=self._thickness_scale)
+            if first_scene is not None:  # the first block's scene, drawn by _start: its rows are the frames' scenes
+                sc = _scene_rows(first_scene, candidates)
+            else:
+                frames = block.isel(time=candidates)
+                sc = scene(frames, exaggeration=self._exaggeration, thickness_scale=self._thickness_scale)
             for a in range(0, len(candidates), CHUNK_ROWS):
                 _log_frames(rec, sc, slice(a, a + CHUNK_ROWS))
             self._orbit.append(sc.rollers.centres)
@@ -785,7 +792,36 @@ class RecordingWriter:
 
 
 def _series_style(rec: rr.RecordingStream, entity: str, names: list[str], colours: list, **style) -> None:
-    rec.log(entity, rr.SeriesLines(names=names, colors=colours, **style), static=True)
+    rec.log(entity, _series_lines(tuple(names), tuple(colours), tuple(sorted(style.items()))), static=True)
+
+
+# The static archetypes depend on the degrees of freedom, the rollers and the radii only: built once per process
+# (rerun converts each archetype's fields to Arrow when it is constructed; logging one reads those arrays).
+@functools.lru_cache(maxsize=64)
+def _series_lines(names: tuple[str, ...], colours: tuple, style: tuple) -> rr.SeriesLines:
+    return rr.SeriesLines(names=list(names), colors=list(colours), **dict(style))
+
+
+@functools.lru_cache(maxsize=16)
+def _moving_styles(radii: tuple[float, ...], rollers: tuple[str, ...]) -> tuple[rr.Ellipses2D, rr.LineStrips2D]:
+    """Styles of ``rollers/circles``: the moving circles (true size) and the line of centres."""
+    half = np.repeat(np.array(radii)[:, None], 2, axis=1)
+    colours = [_ROLLER_COLOURS[r] for r in rollers]
+    return (
+        rr.Ellipses2D.from_fields(half_sizes=half, colors=colours, line_radii=_LINE, labels=list(rollers)),
+        rr.LineStrips2D.from_fields(colors=[_NIP], radii=_THIN),
+    )
+
+
+@functools.lru_cache(maxsize=16)
+def _nip_styles(rollers: tuple[str, ...]) -> tuple[rr.LineStrips2D, rr.Points2D]:
+    """Styles of ``nip/lines`` (its strips in a fixed order: paper outline, roller surfaces, nip marks), ``nip/sticking``."""
+    k = len(rollers)
+    labels = ["paper", *rollers, "nip entry", "narrowest point"]
+    colours = [_ROLLER_COLOURS[r] for r in rollers]
+    radii = [_LINE] * (1 + k) + [_THIN] * 2
+    lines = rr.LineStrips2D.from_fields(colors=[_PAPER, *colours, _NIP, _NIP], radii=radii, labels=labels)
+    return lines, rr.Points2D.from_fields(radii=_DOT)
 
 
 def _log_static(rec: rr.RecordingStream, trajectory: xr.Dataset, sc: Scene | None) -> None:
@@ -831,7 +867,6 @@ def _log_static(rec: rr.RecordingStream, trajectory: xr.Dataset, sc: Scene | Non
 
     # rollers view: steady circles and the paper (static); moving circles with the line of centres (styles)
     rv = sc.rollers
-    colours = [_ROLLER_COLOURS[r] for r in rollers]
     half = np.repeat(rv.radii[:, None], 2, axis=1)
     rec.log(
         "rollers/steady",
@@ -839,22 +874,27 @@ def _log_static(rec: rr.RecordingStream, trajectory: xr.Dataset, sc: Scene | Non
         rr.LineStrips2D([_screen(rv.paper)], colors=[_PAPER], radii=_LINE),
         static=True,
     )
-    rec.log(
-        "rollers/circles",
-        rr.Ellipses2D.from_fields(half_sizes=half, colors=colours, line_radii=_LINE, labels=rollers),
-        rr.LineStrips2D.from_fields(colors=[_NIP], radii=_THIN),
-        static=True,
+    rec.log("rollers/circles", *_moving_styles(tuple(float(r) for r in rv.radii), tuple(rollers)), static=True)
+    lines, sticking = _nip_styles(tuple(rollers))
+    rec.log("nip/lines", lines, static=True)
+    rec.log("nip/sticking", sticking, static=True)
+
+
+def _scene_rows(sc: Scene, rows: np.ndarray) -> Scene:
+    """The scene at the samples ``rows`` of ``sc``: what :func:`~calstudy.presentation.scene.scene` draws from them.
+
+    A scene is drawn sample by sample (each frame from that sample's values; only the views' bounds, not
+    logged per frame, depend on all samples), so rows of a scene are the scene of those rows
+    (``tests/test_recording.py`` compares both).
+    """
+    rv, nv = sc.rollers, sc.nip
+    return replace(
+        sc,
+        time=sc.time[rows],
+        rollers=replace(rv, centres=rv.centres[rows], line_of_centres=rv.line_of_centres[rows]),
+        nip=replace(nv, paper=nv.paper[rows], surfaces=nv.surfaces[rows], nip_marks=nv.nip_marks[rows],
+                    sticking=nv.sticking[rows]),
     )
-    # nip view: one entity, its strips in a fixed order (paper outline, roller surfaces, nip marks)
-    labels = ["paper", *rollers, "nip entry", "narrowest point"]
-    rec.log(
-        "nip/lines",
-        rr.LineStrips2D.from_fields(
-            colors=[_PAPER, *colours, _NIP, _NIP], radii=[_LINE] * (1 + k) + [_THIN] * 2, labels=labels
-        ),
-        static=True,
-    )
-    rec.log("nip/sticking", rr.Points2D.from_fields(radii=_DOT), static=True)
 
 
 def _log_frames(rec: rr.RecordingStream, sc: Scene, rows: slice) -> None:

@@ -429,15 +429,16 @@ class _Samples:
 
     @classmethod
     def of(cls, ds: xr.Dataset) -> _Samples:
+        v = ds.variables  # xarray Variables: their transpose is cheaper than a DataArray's
         return cls(
-            t=np.asarray(ds["time"].values, dtype=float),
-            q=ds["q"].transpose("time", "dof").values,
-            qdot=ds["qdot"].transpose("time", "dof").values,
-            nip_force=ds["nip_force"].transpose("time", "dof").values,
-            s_stick_fraction=ds["s_stick_fraction"].transpose("time", "roller").values,
-            in_contact=np.asarray(ds["in_contact"].values),
-            h_min=np.asarray(ds["h_min"].values, dtype=float),
-            s_hat=np.asarray(ds["s_hat"].values, dtype=float),
+            t=np.asarray(v["time"].values, dtype=float),
+            q=v["q"].transpose("time", "dof").values,
+            qdot=v["qdot"].transpose("time", "dof").values,
+            nip_force=v["nip_force"].transpose("time", "dof").values,
+            s_stick_fraction=v["s_stick_fraction"].transpose("time", "roller").values,
+            in_contact=np.asarray(v["in_contact"].values),
+            h_min=np.asarray(v["h_min"].values, dtype=float),
+            s_hat=np.asarray(v["s_hat"].values, dtype=float),
         )
 
     @classmethod
@@ -667,9 +668,15 @@ class RecordingWriter:
         ``last=True``: the run ends with this block (its open display bin is logged with it, not as
         a chunk of its own on :meth:`close`).
         """
+        self._write_block(block, last=last)
+
+    def _write_block(self, block: xr.Dataset, *, last: bool, checked: bool = False, flush: bool = True) -> None:
+        """:meth:`write_block`; ``checked``: ``block`` passed :func:`check_trajectory`; ``flush=False``: the caller
+        closes the writer next (:meth:`close` flushes)."""
         if self._closed:
             raise RuntimeError("write_block after close()")
-        check_trajectory(block)
+        if not checked:
+            check_trajectory(block)
         samples = _Samples.of(block)
         if self._rec is None:
             self._start(block, samples)
@@ -707,7 +714,8 @@ class RecordingWriter:
         self._next_index += len(samples.t)
         self.last_time = float(samples.t[-1])
         self.blocks += 1
-        rec.flush()
+        if flush:
+            rec.flush()
 
     def _log_series(self, rec: rr.RecordingStream, s: _Samples, bins: np.ndarray, *, final: bool = False) -> None:
         """Log the samples of complete display bins; ``final``: the run ends here (log what is held back too)."""
@@ -1021,7 +1029,7 @@ def write_recording(
     writer = RecordingWriter(rr.FileSink(str(tmp)), **writer_options)  # checks the options before any file exists
     target.parent.mkdir(parents=True, exist_ok=True)
     try:
-        writer.write_block(trajectory, last=True)
+        writer._write_block(trajectory, last=True, checked=True, flush=False)  # checked above; close() flushes
         writer.close()
         fsync_file(tmp)  # the data on disk before the rename, the rename on disk after it
         os.replace(tmp, target)

@@ -670,9 +670,8 @@ class RecordingWriter:
         """
         self._write_block(block, last=last)
 
-    def _write_block(self, block: xr.Dataset, *, last: bool, checked: bool = False, flush: bool = True) -> None:
-        """:meth:`write_block`; ``checked``: ``block`` passed :func:`check_trajectory`; ``flush=False``: the caller
-        closes the writer next (:meth:`close` flushes)."""
+    def _write_block(self, block: xr.Dataset, *, last: bool, checked: bool = False) -> None:
+        """:meth:`write_block`; ``checked``: ``block`` has passed :func:`check_trajectory`."""
         if self._closed:
             raise RuntimeError("write_block after close()")
         if not checked:
@@ -714,8 +713,7 @@ class RecordingWriter:
         self._next_index += len(samples.t)
         self.last_time = float(samples.t[-1])
         self.blocks += 1
-        if flush:
-            rec.flush()
+        rec.flush()
 
     def _log_series(self, rec: rr.RecordingStream, s: _Samples, bins: np.ndarray, *, final: bool = False) -> None:
         """Log the samples of complete display bins; ``final``: the run ends here (log what is held back too)."""
@@ -1029,7 +1027,7 @@ def write_recording(
     writer = RecordingWriter(rr.FileSink(str(tmp)), **writer_options)  # checks the options before any file exists
     target.parent.mkdir(parents=True, exist_ok=True)
     try:
-        writer._write_block(trajectory, last=True, checked=True, flush=False)  # checked above; close() flushes
+        writer._write_block(trajectory, last=True, checked=True)  # checked above
         writer.close()
         fsync_file(tmp)  # the data on disk before the rename, the rename on disk after it
         os.replace(tmp, target)

@@ -618,3 +618,52 @@ def test_scene_option_overrides_the_role(tmp_path):
     assert "rollers/circles" in _read(full)[0] and "rollers/circles" not in _read(bare)[0]
     with pytest.raises(ValueError, match="scene = 1"):
         recording.RecordingWriter(duration=1.0, scene=1)
+
+
+# -- the writer's own Arrow columns against rerun's conversion (issue 12: write time) -------------------------
+
+
+def _arrow(columns) -> list[tuple[str, pa.Array]]:
+    return [(str(c.component_descriptor()), c.as_arrow_array()) for c in columns]
+
+
+def test_arrow_columns_equal_reruns_own_conversion():
+    rng = np.random.default_rng(7)
+    counts = np.array([2, 0, 1, 3])  # points per row, an empty row included
+    points = rng.normal(size=(int(counts.sum()), 2))
+    ours = recording._Column(rr.Points2D.descriptor_positions(), recording._vec2_array(points), counts)
+    assert _arrow([ours]) == _arrow(rr.Points2D.columns(positions=points).partition(counts))
+
+    lengths = np.array([3, 1, 5, 2, 2])  # points per strip; rows of 2 and 3 strips
+    strip_points = rng.normal(size=(int(lengths.sum()), 2))
+    strips = np.split(strip_points, np.cumsum(lengths)[:-1])
+    ours = recording._Column(rr.LineStrips2D.descriptor_strips(), recording._strips_array(strip_points, lengths), [2, 3])
+    assert _arrow([ours]) == _arrow(rr.LineStrips2D.columns(strips=strips).partition([2, 3]))
+
+    values = rng.normal(size=(4, 3))
+    ours = recording._Column(rr.Scalars.descriptor_scalars(), pa.array(values.reshape(-1)), 3)
+    assert _arrow([ours]) == _arrow(rr.Scalars.columns(scalars=values.reshape(-1)).partition([3] * 4))
+
+
+def test_sticking_point_colours_are_reruns_rgba():
+    """The colours packed by the writer (0xRRGGBBAA) read back as rerun's own conversion of the same RGB triples."""
+    rgb = np.array([recording._ROLLER_COLOURS[r] for r in ("upper", "lower")], dtype=np.uint8)
+    ours = (rgb.astype(np.uint32) @ np.array([1 << 24, 1 << 16, 1 << 8], dtype=np.uint32)) | np.uint32(255)
+    theirs = rr.components.ColorBatch(rgb).as_arrow_array().to_numpy()
+    assert np.array_equal(ours, theirs)
+
+
+def test_rows_of_a_scene_are_the_scene_of_those_rows():
+    """The first block's frames are taken from the scene of the whole block (RecordingWriter._start)."""
+    from calstudy.presentation.scene import scene
+
+    for model in ("two-roller", "single-slip", "two-roller-stick"):
+        ds = synthetic_trajectory(model, amplitude=250e-6, duration=0.03, growth=-1.0)
+        rows = np.arange(0, ds.sizes["time"], 7)
+        whole = recording._scene_rows(scene(ds, exaggeration=50.0), rows)
+        direct = scene(ds.isel(time=rows), exaggeration=50.0)
+        assert np.array_equal(whole.time, direct.time)
+        for view, names in (("rollers", ("centres", "line_of_centres")), ("nip", ("paper", "surfaces", "nip_marks", "sticking"))):
+            for name in names:
+                a, b = getattr(getattr(whole, view), name), getattr(getattr(direct, view), name)
+                assert np.array_equal(a, b, equal_nan=True), (model, view, name)

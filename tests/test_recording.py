@@ -667,3 +667,29 @@ def test_rows_of_a_scene_are_the_scene_of_those_rows():
             for name in names:
                 a, b = getattr(getattr(whole, view), name), getattr(getattr(direct, view), name)
                 assert np.array_equal(a, b, equal_nan=True), (model, view, name)
+
+
+def _extrema_by_sorting(bins: np.ndarray, values: np.ndarray) -> np.ndarray:
+    """extrema_indices by a stable sort per column (the writer's route before issue 12's write-time work)."""
+    n = len(bins)
+    values = values.reshape(n, -1)
+    starts = np.flatnonzero(np.r_[True, bins[1:] != bins[:-1]])
+    counts = np.diff(np.r_[starts, n])
+    keep = np.repeat(counts <= 2, counts)
+    for column in values.T:
+        order = np.lexsort((column, bins))
+        keep[order[starts]] = True
+        keep[order[starts + counts - 1]] = True
+    return np.flatnonzero(keep)
+
+
+@pytest.mark.parametrize("seed", range(20))
+def test_extrema_indices_pick_the_samples_a_stable_sort_picks_ties_included(seed):
+    rng = np.random.default_rng(seed)
+    n, m = int(rng.integers(1, 400)), int(rng.integers(1, 5))
+    bins = np.sort(rng.integers(0, max(1, n // int(rng.integers(1, 30))), size=n))
+    values = rng.integers(-3, 4, size=(n, m)).astype(float)  # many ties
+    values[rng.random((n, m)) < 0.1] *= -0.0  # signed zeros compare equal
+    assert np.array_equal(recording.extrema_indices(bins, values), _extrema_by_sorting(bins, values))
+    values[rng.random((n, m)) < 0.05] = np.nan  # the sorting route itself
+    assert np.array_equal(recording.extrema_indices(bins, values), _extrema_by_sorting(bins, values))

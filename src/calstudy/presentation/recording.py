@@ -406,8 +406,17 @@ def extrema_indices(bins: np.ndarray, values: np.ndarray) -> np.ndarray:
     starts = np.flatnonzero(np.r_[True, bins[1:] != bins[:-1]])
     counts = np.diff(np.r_[starts, n])
     keep = np.repeat(counts <= 2, counts)
+    if np.all(np.isfinite(values)):
+        # per bin and column: the first sample holding the minimum, the last holding the maximum (what a stable
+        # sort by value puts first and last, below), all columns at once
+        index = np.arange(n)[:, None]
+        low = np.repeat(np.minimum.reduceat(values, starts, axis=0), counts, axis=0)
+        high = np.repeat(np.maximum.reduceat(values, starts, axis=0), counts, axis=0)
+        keep[np.minimum.reduceat(np.where(values == low, index, n), starts, axis=0).ravel()] = True
+        keep[np.maximum.reduceat(np.where(values == high, index, -1), starts, axis=0).ravel()] = True
+        return np.flatnonzero(keep)
     last = starts + counts - 1
-    for column in values.T:
+    for column in values.T:  # NaN or inf: a stable sort orders them
         order = np.lexsort((column, bins))  # bins first, then the value: each bin's samples in value order
         keep[order[starts]] = True
         keep[order[last]] = True

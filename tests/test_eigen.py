@@ -166,12 +166,14 @@ def test_compiled_vector_pass_equals_the_numpy_one(monkeypatch: pytest.MonkeyPat
 
     model = get_model("two-roller")
     system = linearize(model, model.parameters(kby=np.linspace(4e11, 1.6e12, 30), slip2=5e-5))
-    plain_small = eigenanalysis(system)  # a small batch: below COMPILED_FINISH_MIN_SIZE
+    threshold = 1_500_000
+    monkeypatch.setattr(eigen, "COMPILED_FINISH_MIN_SIZE", threshold)  # a threshold above this batch
+    plain_small = eigenanalysis(system)  # a small batch: below the threshold
     calls = []
     compiled_finish = eigen._finish_compiled
     monkeypatch.setattr(eigen, "_finish_compiled", lambda *a: calls.append(1) or compiled_finish(*a))
     assert eigenanalysis(system).eigenvalues.shape == (30, 8) and not calls  # the numpy pass
-    block = eigenanalysis(system, batch_points=-(-eigen.COMPILED_FINISH_MIN_SIZE // 64))  # a block of a large grid
+    block = eigenanalysis(system, batch_points=-(-threshold // 64))  # a block of a large grid
     assert calls == [1]
     monkeypatch.setattr(eigen, "COMPILED_FINISH_MIN_SIZE", 30 * 8 * 8)
     compiled = eigenanalysis(system)
@@ -182,6 +184,9 @@ def test_compiled_vector_pass_equals_the_numpy_one(monkeypatch: pytest.MonkeyPat
     _assert_same_analysis(compiled, plain, 1e-12)
     _assert_same_analysis(block, compiled, 0.0)
     _assert_same_analysis(plain_small, plain, 0.0)
+    monkeypatch.setattr(eigen, "COMPILED_FINISH_MIN_SIZE", 0)  # the default: every batch compiled
+    _assert_same_analysis(eigenanalysis(system), compiled, 0.0)
+    assert calls == [1, 1, 1]
 
 
 def _flutter_pair(gap: np.ndarray):

@@ -70,9 +70,12 @@ EIGEN_METHODS = ("auto", "standard", "pencil")
 #: standard route for a point; above it the point goes to ``ggev`` (module docstring).
 STANDARD_MAX_CONDITION = 1e4
 #: Smallest batch (points × ``(2n)²``) whose vector pass the standard route compiles (:func:`_finish_compiled`);
-#: smaller ones take the numpy pass (:func:`_finish_numpy`, the same numbers to 1e-12), because below it numba's
-#: first call in a process (its import and cache load) costs more than the numpy pass saves.
-COMPILED_FINISH_MIN_SIZE = 1_500_000
+#: smaller ones take the numpy pass (:func:`_finish_numpy`, the same numbers to 1e-12). 0: every batch. A
+#: threshold of 1.5e6 saved numba's first call in a fresh process (its import and cache load, ~0.35 s) but
+#: cost the steady state a quarter of the linear stage's rate (`calstudy bench`: 0.69 instead of 0.88 of the
+#: numpy recipe at 2000 points) and made a result depend on the batch size at the 1e-16 level; the
+#: pipeline's warm worker loads the compiled pass once per run (docs/numerics.md).
+COMPILED_FINISH_MIN_SIZE = 0
 
 #: Columns of :class:`EigenTable`'s text form: key, heading, number format.
 _TABLE_COLUMNS = (

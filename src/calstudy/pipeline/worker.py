@@ -204,7 +204,22 @@ def _preload() -> dict[str, int]:
 
     if kernels.enabled():
         kernels.warm_up()
+        _warm_eigen()
     return _sources()
+
+
+def _warm_eigen() -> None:
+    """Load the eigen stage's compiled vector pass (numba) once: a batch of two points of each faithful model."""
+    import numpy as np
+
+    from calstudy.numerics.eigen import eigenanalysis
+    from calstudy.numerics.linearization import linearize
+    from calstudy.physics.models import MODELS, get_model
+
+    for name in MODELS:
+        model = get_model(name)
+        p = model.parameters()
+        eigenanalysis(linearize(model, model.parameters(kby=np.array([1.0, 1.1]) * float(p.kby))))
 
 
 def _sources() -> dict[str, int]:

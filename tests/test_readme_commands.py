@@ -31,7 +31,8 @@ import urllib.request
 from pathlib import Path
 
 import pytest
-from conftest import copy_repository
+
+from tests.repository import copy_repository
 
 REPO = Path(__file__).resolve().parents[1]
 README = REPO / "README.md"

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # A single-node SLURM on this machine (munge, slurmctld and slurmd on localhost), for running the
-# study through profiles/slurm and for tests/test_slurm.py (`python -m pytest -m slurm`).
+# study through profiles/slurm and for tests/pipeline/test_slurm.py (`python -m pytest -m slurm`).
 #
 #   scripts/slurm/start-local-slurm.sh [start]   install (Debian packages) if needed, configure, start
 #   scripts/slurm/start-local-slurm.sh status    daemons, node and partition

@@ -2,7 +2,7 @@
 # dimension of the linear stage: one job per combination, results/hypotheses/{combination}.nc,
 # whose params carry a digest of the step's own import closure plus the sources of exactly the variant
 # modules it applies (calstudy.pipeline.sources on calstudy.physics.variants.variant_module), so editing
-# one variant reruns only its combinations (tests/test_hypotheses_dag.py). Then the merge (NetCDF
+# one variant reruns only its combinations (tests/pipeline/test_hypotheses_dag.py). Then the merge (NetCDF
 # and CSV, ranked), the figure (Figures 6-8 of the best or closest beside the faithful model) and
 # the report section (REPORT_EXTRA_INPUTS).
 

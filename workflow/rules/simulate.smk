@@ -26,7 +26,7 @@ localrules:
 # no number (scripts/compare_results.py).
 # `calstudy run verify` does the same work in one process.
 
-#: Cases per batch job; the same as calstudy.pipeline.steps.verify.BATCH_CASES (tests/test_pipeline.py).
+#: Cases per batch job; the same as calstudy.pipeline.steps.verify.BATCH_CASES (tests/pipeline/test_pipeline.py).
 VERIFY_BATCH_CASES = 5
 #: Refinement jobs per round; len(calstudy.pipeline.steps.verify.SLOTS).
 VERIFY_SLOTS = 2

@@ -42,7 +42,7 @@ def study_outputs(wildcards) -> dict:
     intermediate (a results/*.nc read by an up-to-date figure) would stay missing. The target asks
     for all of them, so deleting any one reschedules its job. The lists come from the same
     config-derived names the rules use (defined in the included .smk files; read lazily at DAG time);
-    tests/test_pipeline.py checks that the target covers every non-temporary output of the DAG.
+    tests/pipeline/test_pipeline.py checks that the target covers every non-temporary output of the DAG.
     """
     outputs = {key: value for key, value in report_inputs(wildcards).items() if key not in ("code", "errata", "captions")}
     extra = {

@@ -537,7 +537,7 @@ def _finish_compiled(
     """:func:`_finish_numpy` (diagonal ``M``) by :func:`_finish_kernel`, compiled by numba on first use.
 
     The numpy version spends about as long as :func:`numpy.linalg.inv` in a dozen passes over the
-    vectors; the kernel makes one (tests/test_eigen.py compares both to 1e-12). Used for batches of at
+    vectors; the kernel makes one (tests/numerics/test_eigen.py compares both to 1e-12). Used for batches of at
     least :data:`COMPILED_FINISH_MIN_SIZE`; switched off with the faithful models' compiled forces
     (:func:`calstudy.physics.kernels.use_kernels`). ``vec`` and ``inv``
     (fresh arrays of LAPACK) are overwritten by the right and left vectors.

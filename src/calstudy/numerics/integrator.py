@@ -27,7 +27,7 @@ multiplies by the stability function ``R(iθ)`` (:func:`stability_function`).
 ``1 - |R(iθ)|`` per step, the phase error and the imaginary-axis stability
 interval follow from the tableau alone; ``docs/numerics.md`` tabulates them
 for DOP853 and RK4 with the command that computes them, and
-``tests/test_simulation.py`` checks the order and the stability on
+``tests/studies/test_simulation.py`` checks the order and the stability on
 ``0 < θ ≤ 5.5``.
 
 A run's step is chosen by the study (:func:`calstudy.studies.simulation.modal_time_step`)
@@ -163,7 +163,7 @@ class EquationsOfMotion:
         self.evaluations = 0
         self.states = 0
         # the faithful models' whole right-hand side in one compiled call (equal to the numpy route below
-        # to 1e-12, tests/test_kernels.py); None: a variant, a subclass, or CALSTUDY_KERNELS=0
+        # to 1e-12, tests/physics/test_kernels.py); None: a variant, a subclass, or CALSTUDY_KERNELS=0
         from calstudy.physics.kernels import first_order_kernel
 
         self._compiled = (

@@ -344,7 +344,7 @@ def delay_eigenanalysis_reference(
     The homotopy uses ``K = 8 + ⌈16 max|λ0| τ⌉`` steps in ``τ`` with the largest ``|λ0| τ`` of the
     whole batch, Newton's method (``_newton``) converged to :data:`NEWTON_TOLERANCE` at every step; the
     collocation (:func:`delay_collocation_eigenvalues`) runs at every point with ``τ > 0``. Kept to
-    test :func:`delay_eigenanalysis` against (``tests/test_delay_route.py``); ``untracked_bound`` is NaN.
+    test :func:`delay_eigenanalysis` against (``tests/numerics/test_delay_route.py``); ``untracked_bound`` is NaN.
     """
     ds = delay_system(model, p)
     lam0, _, _ = _pencil_roots(ds)

@@ -27,7 +27,7 @@ with Leibniz's rule:
 The remaining integrals (``∫ g ds``) are taken with the same Gauss–Legendre rule as the
 forces, on the pieces either side of each sticking point. The result is the derivative of
 the integral; it differs from the derivative of the forces' quadrature sums only by the
-quadrature's own error. ``tests/test_jacobians.py`` checks it against the numerical route
+quadrature's own error. ``tests/physics/test_jacobians.py`` checks it against the numerical route
 (:func:`calstudy.numerics.linearization.numerical_jacobians`) at random states and parameters.
 
 Only the exact classes of :data:`calstudy.physics.models.MODELS` have analytic Jacobians

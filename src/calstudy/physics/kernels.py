@@ -13,7 +13,7 @@ Scope and switch
 :meth:`calstudy.physics.models.NipModel.nip_forces` routes here only for the faithful classes
 themselves (``type(model) is TwoRoller``, never a subclass or wrapper) without ``variants``, and
 only while :func:`enabled` (environment variable ``CALSTUDY_KERNELS=0`` or :func:`use_kernels`
-switch it off). The numpy route stays the reference: ``tests/test_kernels.py`` checks that both
+switch it off). The numpy route stays the reference: ``tests/physics/test_kernels.py`` checks that both
 agree to 1e-12 (relative to the state's largest force) over lift-off, sticking points inside
 the nip and at its ends, for all four models.
 

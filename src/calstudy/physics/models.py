@@ -25,7 +25,7 @@ faster over the whole nip and drives the paper (Table 1's lower roller); in
 between a sticking point lies inside the nip (Eq. (8)). The linearised slip
 models do not depend on the size of the slip while no sticking point lies in
 the nip (the friction force depends only on the sign of the relative
-velocity); ``tests/test_linearization.py`` checks that.
+velocity); ``tests/numerics/test_linearization.py`` checks that.
 
 Examples
 --------
@@ -99,7 +99,7 @@ EDGE_ROUNDOFF = 64.0 * float(np.finfo(float).eps)
 #: A sticking point inside the nip but this close (in slip) to the exit is refused: the
 #: damping of Eq. (9a) grows as 1/sin α_st there, the linearisation's steps must stay
 #: well inside the distance (numerics.linearization), and ``c`` resolves it only to
-#: ε: the damping's relative error grows as ~60 ε/slip (tests/test_regime_edges.py),
+#: ε: the damping's relative error grows as ~60 ε/slip (tests/physics/test_regime_edges.py),
 #: 1e-3 at this bound.
 EXIT_BAND = 1e-11
 
@@ -248,7 +248,7 @@ class NipModel(ABC):
     #: Keys that enter only the premises (:mod:`calstudy.physics.premises`), not the equations of motion.
     premise_keys: ClassVar[tuple[str, ...]]
     #: The bearing dampings (the diagonal of ``D_b``): they enter the equations of motion, never the nip
-    #: forces (``tests/test_linearization.py`` checks it for every model and variant), so a sweep over them
+    #: forces (``tests/numerics/test_linearization.py`` checks it for every model and variant), so a sweep over them
     #: needs the nip Jacobians once (:func:`calstudy.numerics.linearization.numerical_jacobians`).
     bearing_damping_keys: ClassVar[tuple[str, ...]] = ()
 

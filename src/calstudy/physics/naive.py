@@ -16,7 +16,7 @@ state per call — as the reference for two purposes:
 * the **speed baseline** of ``calstudy bench`` (``rhs_naive_evals_per_s``),
 * an **independent check** of the vectorised forces of
   :mod:`calstudy.physics.models` (Gauss–Legendre rules in the nip coordinate ``s``,
-  closed-form nip entry and sticking point): ``tests/test_naive.py`` compares
+  closed-form nip entry and sticking point): ``tests/physics/test_naive.py`` compares
   the two at random states, sticking points inside the nip and lift-off
   included.
 

@@ -7,7 +7,7 @@ one degree wide (``s_hat/r`` of a few per cent, :func:`calstudy.physics.geometry
 so the nearest singularity of the integrand (the branch point of ``sqrt(r² − s²)``
 at ``s = r``) lies tens of nip lengths away and a handful of nodes already reaches
 machine precision; the default of 8 nodes per piece has a wide margin (tested
-against adaptive quadrature and against 40 nodes in ``tests/test_forces.py``).
+against adaptive quadrature and against 40 nodes in ``tests/physics/test_forces.py``).
 """
 
 from __future__ import annotations

@@ -24,7 +24,7 @@ The job runs in its own process, exactly as without a server, whenever
 Forking is safe here because the server never starts a thread, a Rerun recording or a numba
 parallel pool before it forks; it handles one connection at a time. A job that Snakemake
 cancels closes its end of the connection; the fork notices and kills its process group.
-``tests/test_worker.py`` runs jobs through a real server; docs/pipeline.md says what it saves.
+``tests/pipeline/test_worker.py`` runs jobs through a real server; docs/pipeline.md says what it saves.
 """
 
 from __future__ import annotations

@@ -511,7 +511,7 @@ class _Column:
 
     Rerun's own conversion (``rr.LineStrips2D.columns`` and the like) goes strip by strip through Python;
     these columns hold the same Arrow data types (rerun's component batch types, listed per row as
-    ``rr.ComponentColumn`` does), built from whole numpy arrays at once (``tests/test_recording.py``
+    ``rr.ComponentColumn`` does), built from whole numpy arrays at once (``tests/presentation/test_recording.py``
     compares them with rerun's own columns).
     """
 
@@ -900,7 +900,7 @@ def _scene_rows(sc: Scene, rows: np.ndarray) -> Scene:
 
     A scene is drawn sample by sample (each frame from that sample's values; only the views' bounds, not
     logged per frame, depend on all samples), so rows of a scene are the scene of those rows
-    (``tests/test_recording.py`` compares both).
+    (``tests/presentation/test_recording.py`` compares both).
     """
     rv, nv = sc.rollers, sc.nip
     return replace(

@@ -12,7 +12,7 @@ written so far (a killed run leaves a readable file up to its last block; withou
 that only a finished run writes, so ``rerun rrd verify --check-footers false`` reads it).
 
 The integration is the same arithmetic as one call over all steps, so the streamed states are
-bit-identical to :func:`calstudy.studies.simulation.simulate`'s (``tests/test_streaming.py``).
+bit-identical to :func:`calstudy.studies.simulation.simulate`'s (``tests/presentation/test_streaming.py``).
 
 Examples
 --------

@@ -201,7 +201,7 @@ def _along(model: NipModel, base: Parameters, overrides: Mapping[str, float], ax
         return lam, cond, shapes, np.ones(values.size, bool)
     # a model with its own eigen route (a delay solved by Newton's method, the free roller's torque
     # balance): the whole sweep at once where the route solves it (the same roots as point by point,
-    # tests/test_hypotheses.py), else point by point, a point where the route fails (singular Newton
+    # tests/studies/test_hypotheses.py), else point by point, a point where the route fails (singular Newton
     # step, no convergence) NaN and counted
     try:
         lam, cond, shapes = _modes(variant_eigenanalysis(model, model.parameters(swept)))

@@ -44,7 +44,7 @@ The amplitude, ``A = 1e-3 (h1 - h0)``, balances two errors. The nonlinear
 terms grow with ``A``: the 3/2 power of the compression in the bedding force
 leaves a ripple of relative size ~``A/(h1 - h0)`` in the modal coordinate,
 which the extraction fits away (harmonic nuisance terms), and shifts ``σ`` and
-``ω`` by ``O(A²)`` (``tests/test_verification.py::test_amplitude_criterion``
+``ω`` by ``O(A²)`` (``tests/studies/test_verification.py::test_amplitude_criterion``
 checks the ``A²`` growth of the frequency shift). Round-off shrinks with ``A``:
 the dynamic nip force is resolved only to ``ε |F| / (k A)``, and on an undamped
 mode (``d = 0``), whose orbit repeats exactly, the round-off pattern repeats

@@ -1,7 +1,7 @@
 """Text layer: every sentence the report and the summaries print.
 
 Templates filled with the numbers and flags the studies return; the only place where report
-wording lives (and ``tests/test_text.py`` the only test that asserts it). May import:
+wording lives (and ``tests/text/test_text.py`` the only test that asserts it). May import:
 ``calstudy.physics``, ``calstudy.numerics``, ``calstudy.data``, ``calstudy.studies``.
 
 * :mod:`calstudy.text.templates` — every sentence as a named template, and :func:`~calstudy.text.templates.render`;

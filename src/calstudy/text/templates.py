@@ -518,7 +518,7 @@ TEMPLATES: dict[str, str] = {
         "The linearised single-roller equations (8), (10) and (29) have a one-sided stiffness matrix S "
         "(S_yx = 0): their undamped frequencies are √(S_xx/m) and √(S_yy/m). Brent's method on (S_xx − S_yy)/m of "
         "the linearisation (derivatives of the nonlinear nip forces) locates the bearing stiffness k_x* where they "
-        "coincide, k_y held; the closed forms give k_x* = k_y + k_by r sin α̂0 (`tests/test_coincidence.py` "
+        "coincide, k_y held; the closed forms give k_x* = k_y + k_by r sin α̂0 (`tests/studies/test_coincidence.py` "
         "compares the two). κ is the larger condition number of the two nearly coincident eigenvalues; "
         "δ = k_x/k_x* − 1 detunes within the paper's equations (S stays triangular); ε adds a generic lower "
         "coupling S_yx = −ε S_xy at δ = 0, the *small coupling by neglected effects* of Sec. 2."

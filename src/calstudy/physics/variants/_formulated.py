@@ -20,7 +20,7 @@ slot                faithful form                               replaced by
 ==================  ==========================================  =====================================
 
 With every slot at its default the formulated models give the faithful nip forces to round-off
-(``tests/test_variants_printed.py::test_formulated_defaults_reproduce_the_faithful_forces``); a
+(``tests/physics/test_variants_printed.py::test_formulated_defaults_reproduce_the_faithful_forces``); a
 variant module's ``build`` returns a copy with its slot replaced (:func:`with_slot`), so two
 variants that change different slots compose.
 

@@ -12,7 +12,7 @@ and is driven elsewhere; the sticking models' shear (Eq. (27)) continues past ``
 With the faithful thickness the line load is even in ``s``: the normal resultant doubles and the
 tangential resultant of a roller without a sticking point in the nip is the odd part's
 cancellation ``∫_{-s_hat}^{s_hat}``: tested against the faithful model's quadrature of the mirrored
-half (``tests/test_variants_printed.py``). The transit time through the nip doubles too; the
+half (``tests/physics/test_variants_printed.py``). The transit time through the nip doubles too; the
 premises (``calstudy.physics.premises``) still use ``s_hat/v``.
 """
 

@@ -11,7 +11,7 @@ Eq. (13) contradicts the printed ``sin α0`` in sign (and has ``y1 - y2``); the 
 The gap (Eq. (12)) and the nip length do not depend on the sign, so the forces equal the faithful
 ones wherever ``x1 = x2``; to first order the change is the preload's geometric stiffness
 ``∂Q_x/∂x`` and the coupling ``∂Q_y/∂x`` with the opposite sign (``±2P/D``, ``±2T_i/D``), tested in
-``tests/test_variants_printed.py``.
+``tests/physics/test_variants_printed.py``.
 """
 
 from __future__ import annotations

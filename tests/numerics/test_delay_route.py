@@ -8,7 +8,7 @@ elimination against LAPACK, ``det P`` against ``det Δ`` and a finite difference
 the collocation's roots, and that a root the continuation misses (a genuine one at a long delay, and a
 planted one: two paths merged) is found by the collocation where the count sends it.
 
-``.venv/bin/python tests/test_delay_route.py`` prints the numbers quoted in ``docs/variants-dynamic.md``.
+``.venv/bin/python tests/numerics/test_delay_route.py`` prints the numbers quoted in ``docs/variants-dynamic.md``.
 """
 
 from __future__ import annotations

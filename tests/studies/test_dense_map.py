@@ -198,7 +198,7 @@ def test_the_dense_map_overlay_is_a_valid_study_of_one_million_points() -> None:
 
     from calstudy.pipeline.config import check_config, load_config
 
-    root = Path(__file__).resolve().parents[1] / "config"
+    root = Path(__file__).resolve().parents[2] / "config"
     config = load_config([root / "config.yaml", root / "ci.yaml", root / "dense_map.yaml"])
     plan = check_config(config)
     assert plan.sweeps["dense_map"].points == 1000 * 1000

@@ -17,7 +17,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 import xarray as xr
-from conftest import Study, copy_repository
+
+from tests.repository import Study, copy_repository
 
 pytestmark = pytest.mark.slow
 

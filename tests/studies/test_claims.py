@@ -1,6 +1,6 @@
 """calstudy.studies.claims: each verdict, its reason codes and numbers on hand-built datasets known by construction.
 
-The claims carry no words; their sentences are tested in ``tests/test_text.py``.
+The claims carry no words; their sentences are tested in ``tests/text/test_text.py``.
 """
 
 from __future__ import annotations

@@ -63,7 +63,7 @@ def test_stable_on_the_imaginary_axis_up_to_the_cap_and_beyond_rk4() -> None:
 
 def test_documented_stability_table_is_the_tableau() -> None:
     """docs/numerics.md's table of 1 - |R(iθ)| (RK4, DOP853) and DOP853's phase error is what the tableaux give."""
-    text = (Path(__file__).resolve().parents[1] / "docs" / "numerics.md").read_text()
+    text = (Path(__file__).resolve().parents[2] / "docs" / "numerics.md").read_text()
     section = text.split("\n## 1.", 1)[1].split("\n## ", 1)[0]  # the DOP853 section only
     rows = [line for line in section.splitlines() if re.match(r"^\| [0-9.]+ ", line)]
     assert len(rows) >= 4

@@ -9,7 +9,8 @@ from __future__ import annotations
 
 import pytest
 import yaml
-from conftest import Study, copy_repository, job_counts
+
+from tests.repository import Study, copy_repository, job_counts
 
 COMBINATIONS = ["faithful", "printed-eq13", "printed-eq21", "printed-eq13+printed-eq21"]
 
@@ -37,7 +38,7 @@ def test_editing_one_variant_reruns_only_its_combinations(hypothesis_study):
     path = hypothesis_study.root / "src" / "calstudy" / "physics" / "variants" / "printed_eq13.py"
     text = path.read_text()
     try:
-        path.write_text(text + "\n# edited by tests/test_hypotheses_dag.py\n")
+        path.write_text(text + "\n# edited by tests/pipeline/test_hypotheses_dag.py\n")
         counts = _dry(hypothesis_study)
     finally:
         path.write_text(text)

@@ -1,6 +1,6 @@
 """calstudy.presentation.report: the page is self-contained, its sections come in order, its tables carry the numbers.
 
-The wording of the page is asserted in ``tests/test_text.py`` only; here the sentences are
+The wording of the page is asserted in ``tests/text/test_text.py`` only; here the sentences are
 compared with what the text layer renders, or not at all.
 """
 
@@ -38,7 +38,7 @@ from calstudy.studies.claims import NOT_JUDGED, NOT_REPRODUCED, PARTLY, REPRODUC
 from calstudy.text import report as report_text
 from calstudy.text.claims import evidence, source, statement
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 
 
 class Cells(HTMLParser):

@@ -10,7 +10,6 @@ from __future__ import annotations
 import ast
 import re
 import string
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -24,9 +23,7 @@ from calstudy.text import claims as claim_text
 from calstudy.text import report as report_text
 from calstudy.text import summaries
 from calstudy.text.templates import TEMPLATES, fields, render
-
-sys.path.insert(0, str(Path(__file__).parent))
-import test_summaries as built
+from tests.text import test_summaries as built
 
 # -- the templates themselves ---------------------------------------------------------------------
 

@@ -2,7 +2,7 @@
 
 Numbers and structure only: the expected sentences are rendered from the templates with the
 expected numbers, so a change of wording does not fail here (the wording is tested in
-``tests/test_text.py``).
+``tests/text/test_text.py``).
 """
 
 from __future__ import annotations

@@ -1,22 +1,17 @@
 """calstudy.text.hypotheses: the wording of the section "What reproduces the paper's Figures 6-8", asserted.
 
 Built on a merged table of real rows (faithful, a row that cannot be made, and a fake variant
-injected as in tests/test_hypotheses.py), with flags set by hand for the "best" case.
+injected as in tests/studies/test_hypotheses.py), with flags set by hand for the "best" case.
 """
 
 from __future__ import annotations
-
-import sys
-from pathlib import Path
 
 import pytest
 
 from calstudy.studies.hypotheses import hypothesis_rows, merge_hypotheses
 from calstudy.text import hypotheses as text
 from calstudy.text.report import section_title
-
-sys.path.insert(0, str(Path(__file__).parent))
-from test_hypotheses import _row, fake_variant  # noqa: F401  (the fixture)
+from tests.studies.test_hypotheses import _row, fake_variant  # noqa: F401  (the fixture)
 
 RANKING = ["signatures", "valid", "band", "growth_rate"]
 

@@ -230,7 +230,7 @@ def test_both_slip_paths_use_the_one_slip_law(monkeypatch: pytest.MonkeyPatch) -
         calls.append(np.shape(sign))
         return sin_beta / cos_beta
 
-    # the numpy route (the compiled kernel writes the same law in its own loops: tests/test_kernels.py)
+    # the numpy route (the compiled kernel writes the same law in its own loops: tests/physics/test_kernels.py)
     with kernels.use_kernels(False):
         before = model.nip_forces(p, q, np.zeros(4)), single.nip_forces(ps, qs, np.zeros(2))
         monkeypatch.setattr(nip, "slip_tangent_ratio", no_friction)

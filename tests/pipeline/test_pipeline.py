@@ -23,7 +23,6 @@ import numpy as np
 import pytest
 import xarray as xr
 import yaml
-from conftest import job_counts
 from snakemake.utils import update_config, validate
 
 from calstudy.data.netcdf import config_sha256, read_dataset
@@ -31,8 +30,9 @@ from calstudy.numerics.eigen import eigenanalysis
 from calstudy.numerics.linearization import linearize
 from calstudy.physics.models import MODELS, get_model
 from calstudy.studies.claims import evaluate_claims
+from tests.repository import job_counts
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 CI = REPO / "config" / "ci.yaml"
 
 pytestmark = pytest.mark.slow

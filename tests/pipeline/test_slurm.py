@@ -20,7 +20,8 @@ import subprocess
 
 import pytest
 import xarray as xr
-from conftest import REPO, Study, copy_repository, job_counts
+
+from tests.repository import REPO, Study, copy_repository, job_counts
 
 pytestmark = [
     pytest.mark.slurm,

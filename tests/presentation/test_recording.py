@@ -15,10 +15,10 @@ import pytest
 import rerun as rr
 import xarray as xr
 from rerun.chunk import RrdReader
-from test_scene import synthetic_trajectory
 
 from calstudy.presentation import recording
 from calstudy.presentation.recording import TrajectoryFormatError, recording_id, write_recording
+from tests.presentation.test_scene import synthetic_trajectory
 
 RERUN = Path(sys.executable).with_name("rerun")
 

@@ -1,7 +1,7 @@
 """Linearisation against the paper's closed forms (Eqs. (8)–(11), (29)–(30)), on both routes.
 
 ``METHODS``: the default (analytic Jacobians, :mod:`calstudy.physics.jacobians`) and the
-numerical reference; ``tests/test_jacobians.py`` compares the two with each other.
+numerical reference; ``tests/physics/test_jacobians.py`` compares the two with each other.
 """
 
 from __future__ import annotations

@@ -86,9 +86,8 @@ def built() -> dict[str, list[xr.Dataset]]:
         damping_study("two-roller", model, {}, zero_fraction=0.25, **kw),
     ]
     # issue 9: the hypothesis table (one combination per job, then the merge; a row that cannot be made)
-    from test_hypotheses import _row
-
     from calstudy.studies.hypotheses import merge_hypotheses
+    from tests.studies.test_hypotheses import _row
 
     parts = [_row("faithful")[0], _row("printed-eq9a")[0]]
     out["hypotheses"] += [*parts, merge_hypotheses(parts, ["signatures", "valid", "band", "growth_rate"])]

@@ -17,10 +17,10 @@ from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
-from conftest import Study, job_counts
 
 from calstudy.pipeline.config import load_config
 from calstudy.pipeline.sources import display_path, module_imports, module_sources, step_sources
+from tests.repository import Study, job_counts
 
 COMPUTE = {"grid", "linear", "linear_chunk", "nominal", "verify", "beyond", "scan", "mechanism"}
 FIGURES = {"paper_figure", "stability_map", "root_locus", "verification_figure", "beyond_figure", "scan_figure"}

@@ -12,7 +12,7 @@ from calstudy.pipeline import settings
 from calstudy.pipeline.config import SCHEMA, ConfigError, check_config, load_config, merge, plan, validate
 from calstudy.pipeline.run import add_run_parser
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 DEFAULT = REPO / "config" / "config.yaml"
 CI = REPO / "config" / "ci.yaml"
 

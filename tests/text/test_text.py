@@ -8,6 +8,8 @@ placeholder unfilled, and the templates render with given numbers to the expecte
 from __future__ import annotations
 
 import ast
+import importlib
+import pkgutil
 import re
 import string
 from pathlib import Path
@@ -21,7 +23,7 @@ from calstudy.presentation.report import crossings_html, findings_html, markdown
 from calstudy.studies.claims import NOT_JUDGED, NOT_REPRODUCED, PARTLY, REPRODUCED, Claim
 from calstudy.text import claims as claim_text
 from calstudy.text import report as report_text
-from calstudy.text import summaries
+from calstudy.text import summaries, templates
 from calstudy.text.templates import TEMPLATES, fields, render
 from tests.text import test_summaries as built
 
@@ -46,12 +48,51 @@ def _literals(paths: list[Path]) -> tuple[set[str], list[re.Pattern[str]]]:
     return constants, patterns
 
 
-def test_every_template_is_used():
+def _template_modules() -> list[Path]:
+    """The files of :mod:`calstudy.text.templates`: the assembling package and its one module per study."""
+    package = Path(templates.__file__).parent
+    return [package / "__init__.py", *(package / f"{m.name}.py" for m in pkgutil.iter_modules(templates.__path__))]
+
+
+def _user_sources() -> list[Path]:
+    """The files that fill the templates: the text layer and the report page, without the template modules."""
     text_dir = Path(calstudy.text.__file__).parent
-    sources = [p for p in text_dir.glob("*.py") if p.name != "templates.py"] + [Path(presentation_report.__file__)]
-    constants, patterns = _literals(sources)
+    defining = set(_template_modules())
+    return [p for p in sorted(text_dir.rglob("*.py")) if p not in defining] + [Path(presentation_report.__file__)]
+
+
+def test_every_template_is_used():
+    constants, patterns = _literals(_user_sources())
     unused = [k for k in TEMPLATES if k not in constants and not any(p.fullmatch(k) for p in patterns)]
     assert unused == []
+
+
+def test_the_use_check_does_not_count_a_template_s_own_definition():
+    """Read with the template modules, every key would count as used: the check above could not fail."""
+    modules = _template_modules()
+    assert len(modules) > 2 and all(p.is_file() for p in modules)
+    assert not set(modules) & set(_user_sources())
+    constants, _ = _literals(modules)
+    assert set(TEMPLATES) <= constants
+
+
+def test_templates_is_the_union_of_the_study_modules():
+    parts = [importlib.import_module(f"calstudy.text.templates.{m.name}") for m in pkgutil.iter_modules(templates.__path__)]
+    assert sum(len(p.TEMPLATES) for p in parts) == len(TEMPLATES)
+    assert all(TEMPLATES[k] == v for p in parts for k, v in p.TEMPLATES.items())
+
+
+def test_a_key_defined_in_two_template_modules_fails_at_import(monkeypatch):
+    from calstudy.text.templates import hypotheses, scan
+
+    monkeypatch.setitem(scan.TEMPLATES, "hypotheses.pass", hypotheses.TEMPLATES["hypotheses.pass"])
+    try:
+        with pytest.raises(ValueError, match=r"'hypotheses.pass' is defined in both calstudy.text.templates.scan and "):
+            importlib.reload(templates)
+    finally:
+        monkeypatch.undo()
+        importlib.reload(templates)
+    assert templates.TEMPLATES == TEMPLATES
 
 
 def test_every_template_fills_every_placeholder():

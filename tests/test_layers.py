@@ -1,14 +1,17 @@
-"""The package's layer rule: a module imports only from its own layer or the layers below it.
+"""The package's layer rule: a module imports only from its own layer or the layers below it; and no import cycle.
 
-Checked on the source (every ``import``/``from`` statement, including those inside functions),
-so a lazy import cannot hide an upward dependency.
+Both are checked on the source (every ``import``/``from`` statement, including those inside
+functions and under ``if TYPE_CHECKING:``), so a lazy import cannot hide an upward dependency or
+a circle.
 """
 
 from __future__ import annotations
 
 import ast
+import functools
 import importlib
 import pkgutil
+from collections.abc import Collection, Mapping
 from pathlib import Path
 
 import pytest
@@ -30,8 +33,9 @@ def _layer(module: str) -> int:
     return LAYERS.index(parts[1]) if parts[1] in LAYERS else TOP
 
 
-def _modules() -> list[str]:
-    return sorted(m.name for m in pkgutil.walk_packages(calstudy.__path__, "calstudy.") if m.name != "calstudy.__main__")
+@functools.cache
+def _modules() -> tuple[str, ...]:
+    return tuple(sorted(m.name for m in pkgutil.walk_packages(calstudy.__path__, "calstudy.") if m.name != "calstudy.__main__"))
 
 
 def _source(module: str) -> Path:
@@ -39,8 +43,15 @@ def _source(module: str) -> Path:
     return path / "__init__.py" if path.is_dir() else path.with_suffix(".py")
 
 
-def _imports(module: str, path: Path | None = None) -> list[str]:
+def _imports(module: str, path: Path | None = None, modules: Collection[str] | None = None) -> list[str]:
+    """The calstudy modules ``module`` imports, one per imported name, in the order written.
+
+    ``from pkg import name`` gives ``pkg.name`` where that is one of ``modules`` (a submodule;
+    by default the package's own), else ``pkg`` (a name defined in ``pkg``); relative imports
+    are resolved against ``module``.
+    """
     path = path or _source(module)
+    known = set(_modules()) | {"calstudy"} if modules is None else set(modules)
     out = []
     for node in ast.walk(ast.parse(path.read_text())):
         if isinstance(node, ast.Import):
@@ -49,11 +60,87 @@ def _imports(module: str, path: Path | None = None) -> list[str]:
             if node.level:
                 parts = module.split(".")
                 keep = len(parts) - node.level + (1 if path.name == "__init__.py" else 0)
-                base = parts[:keep]
-                out.append(".".join([*base, node.module] if node.module else base))
+                base = ".".join([*parts[:keep], node.module] if node.module else parts[:keep])
             elif node.module:
-                out.append(node.module)
+                base = node.module
+            else:
+                continue
+            out += [f"{base}.{a.name}" if f"{base}.{a.name}" in known else base for a in node.names]
     return [m for m in out if m.split(".")[0] == "calstudy"]
+
+
+def _import_graph(sources: Mapping[str, Path]) -> dict[str, set[str]]:
+    """Module -> the modules it imports (:func:`_imports`), for the modules of ``sources`` (name -> file).
+
+    What counts: every import statement written (inside functions and under ``if TYPE_CHECKING:``
+    too: a dependency of the design even where it is not run), each imported name resolved by
+    :func:`_imports`. What does not: the implicit parent-package import. Importing ``a.b.c``
+    runs the ``__init__`` of ``a`` and ``a.b`` first, always before ``a.b.c`` starts, so the child
+    never meets a half-run parent of its own making; a package ``__init__`` importing its own
+    submodules is the ordinary layout, not a circle. Hence ``from a.b import c`` with ``c`` a
+    submodule is an edge to ``a.b.c``, not to ``a.b``. A module that takes a *name defined in* its
+    package's ``__init__`` (``from a.b import helper``) does depend on that ``__init__``, and is in
+    a cycle if that ``__init__`` imports it back: which of the two runs first decides whether the
+    name exists yet. A module naming itself is no edge. Not seen: ``importlib.import_module``
+    with a computed name (the variant and step registries load their modules so).
+    """
+    names = set(sources)
+    return {m: {t for t in _imports(m, path, names) if t != m} for m, path in sources.items()}
+
+
+def _strong_groups(graph: Mapping[str, set[str]]) -> list[set[str]]:
+    """The strongly connected groups of two or more modules (Tarjan): every import circle lies inside one."""
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    groups: list[set[str]] = []
+
+    def visit(v: str) -> None:
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        for w in sorted(graph.get(v, ())):
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in stack:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:  # v is the root of a group: the group is the stack down to v
+            group = {v}
+            while (w := stack.pop()) != v:
+                group.add(w)
+            if len(group) > 1:
+                groups.append(group)
+
+    for v in sorted(graph):
+        if v not in index:
+            visit(v)
+    return groups
+
+
+def _cycles(graph: Mapping[str, set[str]]) -> list[list[str]]:
+    """One import circle ``[a, b, ..., a]`` per strongly connected group: empty iff the graph has no cycle."""
+    return [_circle_in(graph, group) for group in _strong_groups(graph)]
+
+
+def _circle_in(graph: Mapping[str, set[str]], group: set[str]) -> list[str]:
+    """A shortest circle through the group's first module (breadth first, inside the group)."""
+    start = min(group)
+    previous: dict[str, str] = {}
+    frontier = [start]
+    while frontier:
+        following = []
+        for v in frontier:
+            for w in sorted(graph[v] & group):
+                if w == start:
+                    path = [v]
+                    while path[-1] != start:
+                        path.append(previous[path[-1]])
+                    return [*reversed(path), start]
+                if w not in previous:
+                    previous[w] = v
+                    following.append(w)
+        frontier = following
+    raise AssertionError(f"{sorted(group)} is not strongly connected")
 
 
 def test_every_layer_is_a_subpackage_with_a_docstring_naming_what_it_may_import():
@@ -75,5 +162,80 @@ def test_the_rule_catches_an_upward_import(tmp_path):
     fake = tmp_path / "nip.py"
     fake.write_text("def f():\n    from calstudy.presentation import figures\n    from ..studies.sweep import x\n")
     found = _imports("calstudy.physics.nip", fake)
-    assert found == ["calstudy.presentation", "calstudy.studies.sweep"]
+    assert found == ["calstudy.presentation.figures", "calstudy.studies.sweep"]  # figures: a submodule
     assert all(_layer(m) > _layer("calstudy.physics.nip") for m in found)
+
+
+def _package_sources() -> dict[str, Path]:
+    names = ["calstudy", *_modules()]
+    if (PACKAGE / "__main__.py").exists():
+        names.append("calstudy.__main__")
+    return {m: _source(m) for m in names}
+
+
+def test_the_package_has_no_import_cycle():
+    """No two calstudy modules import each other, directly or around a longer circle (:func:`_import_graph` says what counts)."""
+    graph = _import_graph(_package_sources())
+    found = []
+    for group in _strong_groups(graph):
+        circle = " -> ".join(_circle_in(graph, group))
+        found.append(circle if len(group) == 2 else f"{circle}  (the circles among {', '.join(sorted(group))})")
+    assert not found, "import cycles:\n" + "\n".join(found)
+
+
+def _planted(root: Path, files: Mapping[str, str]) -> dict[str, Path]:
+    """Write ``files`` (path under ``root`` -> source) and return module name -> file, as :func:`_import_graph` takes."""
+    sources = {}
+    for relative, text in files.items():
+        path = root / relative
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(text)
+        parts = Path(relative).with_suffix("").parts
+        sources[".".join(parts[:-1] if parts[-1] == "__init__" else parts)] = path
+    return sources
+
+
+def test_the_cycle_check_finds_a_planted_cycle(tmp_path):
+    """The checker itself: a two-module circle through a lazy relative import is found and named."""
+    sources = _planted(
+        tmp_path,
+        {
+            "calstudy/physics/__init__.py": "",
+            "calstudy/physics/nip_a.py": "from calstudy.physics import nip_b\n",
+            "calstudy/physics/nip_b.py": "def f():\n    from . import nip_a\n",
+            "calstudy/physics/nip_c.py": "from calstudy.physics.nip_a import x\n",  # into the circle, not part of it
+        },
+    )
+    graph = _import_graph(sources)
+    assert graph["calstudy.physics.nip_a"] == {"calstudy.physics.nip_b"}
+    assert _cycles(graph) == [["calstudy.physics.nip_a", "calstudy.physics.nip_b", "calstudy.physics.nip_a"]]
+
+
+def test_the_cycle_check_names_a_longer_circle_and_each_one(tmp_path):
+    graph = {"a": {"b"}, "b": {"c"}, "c": {"a", "d"}, "d": set(), "e": {"f"}, "f": {"e"}}
+    assert _cycles(graph) == [["a", "b", "c", "a"], ["e", "f", "e"]]
+    assert _cycles({"a": {"b"}, "b": set()}) == []
+
+
+def test_a_package_importing_its_submodules_is_no_cycle_but_a_name_from_the_package_is(tmp_path):
+    """The implicit parent-package import is no edge; a name taken from the ``__init__`` that imports the module is."""
+    implicit = _planted(
+        tmp_path / "implicit",
+        {
+            "calstudy/physics/variants/__init__.py": "from calstudy.physics.variants import one\n",
+            "calstudy/physics/variants/one.py": (
+                "from calstudy.physics.variants import two\nimport calstudy.physics.variants.two\n"
+            ),
+            "calstudy/physics/variants/two.py": "x = 1\n",
+        },
+    )
+    assert _cycles(_import_graph(implicit)) == []
+    named = _planted(
+        tmp_path / "named",
+        {
+            "calstudy/physics/variants/__init__.py": "from . import one\nREGISTRY = {}\n",
+            "calstudy/physics/variants/one.py": "from calstudy.physics.variants import REGISTRY\n",
+        },
+    )
+    package, one = "calstudy.physics.variants", "calstudy.physics.variants.one"
+    assert _cycles(_import_graph(named)) == [[package, one, package]]

@@ -20,7 +20,7 @@ from hypothesis import strategies as st
 from calstudy.numerics.integrator import EquationsOfMotion, integrate_fixed_step
 from calstudy.physics import kernels
 from calstudy.physics.geometry import single_nip, two_roller_nip
-from calstudy.physics.models import MODELS, SingleSlip, TwoRoller, get_model
+from calstudy.physics.models import MODELS, SingleSlip, TwoRoller, first_order_kernel, get_model
 
 RTOL = 1e-12
 SLIP_MODELS = ("single-slip", "two-roller")
@@ -326,7 +326,7 @@ def test_a_trajectory_is_the_same_on_both_routes(name: str) -> None:
 
 @pytest.mark.parametrize("name", list(MODELS))
 def test_first_order_kernel_equals_the_integrators_numpy_route(name: str) -> None:
-    """kernels.first_order_kernel against EquationsOfMotion on the numpy route: one point and a batch of points."""
+    """models.first_order_kernel against EquationsOfMotion on the numpy route: one point and a batch of points."""
     model = get_model(name)
     n = len(model.dofs)
     rng = np.random.default_rng(3)
@@ -337,7 +337,7 @@ def test_first_order_kernel_equals_the_integrators_numpy_route(name: str) -> Non
         with kernels.use_kernels(False):
             eom = EquationsOfMotion(model, p)
             reference = eom(z)
-        fused = kernels.first_order_kernel(model, p, eom.prestress, eom.stiffness, eom.damping, eom.mass)
+        fused = first_order_kernel(model, p, eom.prestress, eom.stiffness, eom.damping, eom.mass)
         assert fused is not None
         assert_same_forces(fused(z)[:, n:], reference[:, n:])
         assert np.array_equal(fused(z)[:, :n], z[:, n:])
@@ -349,12 +349,34 @@ def test_first_order_kernel_refuses_what_the_nip_forces_refuse() -> None:
 
     p = TwoRoller().parameters()
     parts = (np.zeros(4), np.ones(4), np.ones(4), np.ones(4))
-    assert kernels.first_order_kernel(Changed(), p, *parts) is None
+    assert first_order_kernel(Changed(), p, *parts) is None
     with kernels.use_kernels(False):
-        assert kernels.first_order_kernel(get_model("two-roller"), p, *parts) is None
-    fused = kernels.first_order_kernel(get_model("two-roller"), p, *parts)
+        assert first_order_kernel(get_model("two-roller"), p, *parts) is None
+    fused = first_order_kernel(get_model("two-roller"), p, *parts)
     with pytest.raises(ValueError, match=r"\(rows, 8\)"):
         fused(np.zeros((2, 4)))
+
+
+def test_the_model_alone_decides_both_compiled_routes(monkeypatch, kernel_calls) -> None:
+    """``NipModel.takes_compiled_route`` is the one decision: ``nip_forces`` and ``first_order_kernel`` both follow it."""
+    model = get_model("two-roller")
+    p = model.parameters()
+    parts = (np.zeros(4), np.ones(4), np.ones(4), np.ones(4))
+    assert model.takes_compiled_route()
+    with kernels.use_kernels(False):
+        assert not model.takes_compiled_route()
+    monkeypatch.setattr(TwoRoller, "takes_compiled_route", lambda self: False)
+    model.nip_forces(p, np.zeros(4), np.zeros(4))
+    assert kernel_calls == []
+    assert first_order_kernel(model, p, *parts) is None
+
+
+def test_first_order_kernel_takes_one_point_or_a_1d_batch() -> None:
+    model = get_model("two-roller")
+    kby = float(model.parameters().kby)
+    parts = (np.zeros(4), np.ones(4), np.ones(4), np.ones(4))
+    assert first_order_kernel(model, model.parameters(kby=np.full(3, kby)), *parts) is not None
+    assert first_order_kernel(model, model.parameters(kby=np.full((2, 3), kby)), *parts) is None
 
 
 def test_read_only_and_strided_states_take_the_kernel_and_match_numpy() -> None:

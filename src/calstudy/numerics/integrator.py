@@ -55,7 +55,7 @@ from collections.abc import Callable
 import numpy as np
 from scipy.integrate import DOP853
 
-from calstudy.physics.models import NipModel
+from calstudy.physics.models import NipModel, first_order_kernel
 from calstudy.physics.parameters import Parameters
 
 __all__ = [
@@ -164,8 +164,6 @@ class EquationsOfMotion:
         self.states = 0
         # the faithful models' whole right-hand side in one compiled call (equal to the numpy route below
         # to 1e-12, tests/physics/test_kernels.py); None: a variant, a subclass, or CALSTUDY_KERNELS=0
-        from calstudy.physics.kernels import first_order_kernel
-
         self._compiled = (
             first_order_kernel(model, p, self.prestress, self.stiffness, self.damping, self.mass)
             if type(self).forces is EquationsOfMotion.forces  # a subclass that adds forces keeps its own

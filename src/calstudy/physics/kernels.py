@@ -10,12 +10,16 @@ compiled by numba, so that a single state costs about what one numpy operation d
 
 Scope and switch
 ----------------
-:meth:`calstudy.physics.models.NipModel.nip_forces` routes here only for the faithful classes
-themselves (``type(model) is TwoRoller``, never a subclass or wrapper) without ``variants``, and
-only while :func:`enabled` (environment variable ``CALSTUDY_KERNELS=0`` or :func:`use_kernels`
-switch it off). The numpy route stays the reference: ``tests/physics/test_kernels.py`` checks that both
-agree to 1e-12 (relative to the state's largest force) over lift-off, sticking points inside
-the nip and at its ends, for all four models.
+This module knows the models by name only and imports nothing of :mod:`calstudy.physics.models`.
+Whether a model takes its compiled route is the model's decision,
+:meth:`calstudy.physics.models.NipModel.takes_compiled_route` (the faithful classes themselves,
+``type(model) is TwoRoller``, never a subclass or wrapper, without ``variants``, and only while
+:func:`enabled`: environment variable ``CALSTUDY_KERNELS=0`` or :func:`use_kernels` switch it
+off); ``NipModel.nip_forces`` and :func:`calstudy.physics.models.first_order_kernel` ask it,
+then call :func:`compiled_nip_forces` or build a :class:`FirstOrderKernel`. The numpy route
+stays the reference: ``tests/physics/test_kernels.py`` checks that both agree to 1e-12 (relative
+to the state's largest force) over lift-off, sticking points inside the nip and at its ends,
+for all four models.
 
 Compilation
 -----------
@@ -47,7 +51,6 @@ __all__ = [
     "FirstOrderKernel",
     "compiled_nip_forces",
     "enabled",
-    "first_order_kernel",
     "use_kernels",
     "warm_up",
 ]
@@ -421,8 +424,8 @@ class FirstOrderKernel:
     """``ż = [q̇, M⁻¹ (F_0 + Q(q, q̇) - D_b q̇ - K_b q)]`` in one compiled call (the integrator's hot loop).
 
     The same arithmetic, in the same order, as :class:`calstudy.numerics.integrator.EquationsOfMotion`
-    on the compiled nip forces, without numpy's per-operation cost around them. Build it with
-    :func:`first_order_kernel`, which decides whether the model may use it.
+    on the compiled nip forces, without numpy's per-operation cost around them. Built by
+    :func:`calstudy.physics.models.first_order_kernel`, which asks the model whether it may use it.
 
     Parameters
     ----------
@@ -463,21 +466,6 @@ class FirstOrderKernel:
         if z.ndim != 2 or z.shape[1] != 2 * self.n or (self.batch is not None and z.shape[0] != self.batch):
             raise ValueError(f"z has shape {z.shape}: needs (rows, {2 * self.n}) with one row per parameter point")
         return self.kernel(self.model_id, self.params, z, self.bearing, self.rule)
-
-
-def first_order_kernel(
-    model: Any, p: Parameters, prestress: Any, stiffness: Any, damping: Any, mass: Any
-) -> FirstOrderKernel | None:
-    """The compiled first-order right-hand side for ``model`` at ``p``, or ``None`` for the numpy route.
-
-    ``None`` unless the model is one of the faithful classes exactly (no subclass, no wrapper,
-    no ``variants``), the compiled route is :func:`enabled` and ``p`` is one point or a 1-D batch.
-    """
-    from calstudy.physics import models  # the faithful classes (models imports this module lazily)
-
-    if type(model) not in models._COMPILED or getattr(model, "variants", None) or not enabled() or len(p.shape) > 1:
-        return None
-    return FirstOrderKernel(model.name, p, prestress, stiffness, damping, mass)
 
 
 def warm_up() -> float:

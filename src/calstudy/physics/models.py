@@ -50,6 +50,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
+from calstudy.physics import kernels
 from calstudy.physics.geometry import single_nip, two_roller_nip
 from calstudy.physics.nip import FaceForce, slip_face_force, slip_two_faces, stick_face_force
 from calstudy.physics.parameters import ParameterError, Parameters, ParameterSpec
@@ -68,6 +69,7 @@ __all__ = [
     "SingleStick",
     "TwoRoller",
     "TwoRollerStick",
+    "first_order_kernel",
     "get_model",
 ]
 
@@ -388,12 +390,22 @@ class NipModel(ABC):
         """
         q = np.asarray(q, dtype=float)
         qdot = np.asarray(qdot, dtype=float)
-        if type(self) in _COMPILED and not getattr(self, "variants", None) and _kernels().enabled():
-            # the faithful classes exactly: subclasses, wrappers and variants keep the numpy route
-            out = _kernels().compiled_nip_forces(self.name, p, q, qdot, nodes)
-            if out is not None:
+        if self.takes_compiled_route():
+            out = kernels.compiled_nip_forces(self.name, p, q, qdot, nodes)
+            if out is not None:  # None: a shape the kernel does not take; the numpy route raises its own errors
                 return out
         return self._generalized(self.nip_state(p, q, qdot, nodes))
+
+    def takes_compiled_route(self) -> bool:
+        """Whether this model's nip forces are evaluated by :mod:`calstudy.physics.kernels` (the one place deciding it).
+
+        Only the four faithful classes exactly: a subclass may change ``nip_state`` (a variant
+        written as one), and a model with ``variants`` is no longer the formulas the kernels
+        compile; both keep the numpy route. And only while :func:`calstudy.physics.kernels.enabled`
+        (``CALSTUDY_KERNELS=0``, :func:`calstudy.physics.kernels.use_kernels` switch it off).
+        :meth:`nip_forces` and :func:`first_order_kernel` (the integrator's) both ask here.
+        """
+        return type(self) in _COMPILED and not getattr(self, "variants", None) and kernels.enabled()
 
     def prestress(self, p: Parameters) -> np.ndarray:
         """``F_0`` (N) that makes ``q = 0`` the steady state: ``-Q(0, 0)``."""
@@ -678,16 +690,21 @@ class TwoRollerStick(_TwoRollers):
 MODELS: dict[str, NipModel] = {m.name: m for m in (SingleSlip(), TwoRoller(), SingleStick(), TwoRollerStick())}
 #: Classes whose nip forces have a compiled twin (calstudy.physics.kernels), matched by exact type.
 _COMPILED: frozenset[type] = frozenset({SingleSlip, TwoRoller, SingleStick, TwoRollerStick})
-_KERNELS_MODULE: list[Any] = []
 
 
-def _kernels() -> Any:
-    """:mod:`calstudy.physics.kernels`, imported on the first faithful evaluation (numba is compiled there, on first use)."""
-    if not _KERNELS_MODULE:
-        from calstudy.physics import kernels
+def first_order_kernel(
+    model: NipModel, p: Parameters, prestress: Any, stiffness: Any, damping: Any, mass: Any
+) -> kernels.FirstOrderKernel | None:
+    """The compiled first-order right-hand side for ``model`` at ``p``, or ``None`` for the numpy route.
 
-        _KERNELS_MODULE.append(kernels)
-    return _KERNELS_MODULE[0]
+    ``None`` unless :meth:`NipModel.takes_compiled_route` and ``p`` is one point or a 1-D batch
+    (the kernel takes one parameter row per state row). ``prestress``, ``stiffness``,
+    ``damping``, ``mass``: ``F_0`` and the diagonals of ``K_b``, ``D_b``, ``M``, as
+    :class:`calstudy.physics.kernels.FirstOrderKernel` takes them.
+    """
+    if not model.takes_compiled_route() or len(p.shape) > 1:
+        return None
+    return kernels.FirstOrderKernel(model.name, p, prestress, stiffness, damping, mass)
 
 
 def get_model(name: str) -> NipModel:

@@ -1,4 +1,9 @@
-"""Tests of calstudy.presentation.recording: what is read back from the .rrd equals the trajectory dataset."""
+"""Tests of calstudy.presentation.recording (write_recording, RecordingWriter): what is read back from the .rrd equals
+the trajectory dataset.
+
+The parts on their own: tests/presentation/test_decimation.py, test_rerun_columns.py, test_recording_entities.py,
+test_recording_names.py; the trajectory format: tests/data/test_trajectory.py.
+"""
 
 from __future__ import annotations
 
@@ -13,10 +18,10 @@ import numpy as np
 import pyarrow as pa
 import pytest
 import rerun as rr
-import xarray as xr
 from rerun.chunk import RrdReader
 
-from calstudy.presentation import recording
+from calstudy import __version__
+from calstudy.presentation import recording, recording_writer
 from calstudy.presentation.recording import TrajectoryFormatError, recording_id, write_recording
 from tests.presentation.test_scene import synthetic_trajectory
 
@@ -158,7 +163,7 @@ def test_exaggeration_and_versions_are_stated_in_the_recording(written):
     assert f"rollers (displacements × {factor:g})" in _view_names(written[1])
     props = "__properties/calstudy"
     assert _one(static, props, "exaggeration") == factor
-    assert _one(static, props, "calstudy_version") == recording.__version__
+    assert _one(static, props, "calstudy_version") == __version__
     # model, case and mode are the recording's name, the rerun-sdk version is the file's store version
     assert _one(static, "__properties", "RecordingInfo:name") == f"two-roller/{ds.attrs['case']}/{ds.attrs['mode']}"
     assert "model" not in static[props] and "rerun_sdk_version" not in static[props]
@@ -336,7 +341,7 @@ def test_failure_while_logging_leaves_no_file_and_keeps_an_existing_one(tmp_path
     def boom(*args, **kwargs):
         raise RuntimeError("disk full")
 
-    monkeypatch.setattr(recording, "_log_frames", boom)
+    monkeypatch.setattr(recording_writer, "log_frames", boom)
     with pytest.raises(RuntimeError, match="disk full"):
         write_recording(ds, path)
     assert path.read_bytes() == before
@@ -399,42 +404,6 @@ def test_rrd_compare_accepts_a_recording_with_lift_off_against_itself(written, t
     again = tmp_path / "again.rrd"
     write_recording(ds, again)
     assert _rrd_compare(path, again).returncode == 0
-
-
-def test_extrema_indices_keep_every_bins_minimum_and_maximum_per_column():
-    rng = np.random.default_rng(3)
-    bins = np.sort(rng.integers(0, 40, size=500))
-    values = rng.normal(size=(500, 3))
-    keep = recording.extrema_indices(bins, values)
-    assert np.all(np.diff(keep) > 0)
-    for b in np.unique(bins):
-        members = np.flatnonzero(bins == b)
-        kept = np.intersect1d(members, keep)
-        if len(members) <= 2:
-            assert np.array_equal(kept, members)
-            continue
-        for j in range(3):  # the kept samples reach the bin's extremes, independently of how they were found
-            assert values[kept, j].max() == values[members, j].max()
-            assert values[kept, j].min() == values[members, j].min()
-        assert len(kept) <= 6
-
-
-def test_runs_of_equal_values_keep_their_ends_whatever_the_blocks():
-    rng = np.random.default_rng(5)
-    values = np.repeat(rng.integers(0, 3, size=(60, 2)).astype(float), rng.integers(1, 9, size=60), axis=0)
-    t = np.arange(len(values), dtype=float)
-    once_t, once_v = recording._Runs().filter("e", t, values, final=True)
-    # independent route: a sample is dropped exactly when it equals both its neighbours
-    same = np.all(values[1:] == values[:-1], axis=1)
-    expected = np.flatnonzero(~(np.r_[False, same] & np.r_[same, False]))
-    np.testing.assert_array_equal(once_t, t[expected])
-    np.testing.assert_array_equal(once_v, values[expected])
-    assert len(once_t) < len(t)
-    for _ in range(5):  # cut into blocks (empty ones too): the same samples
-        runs, cuts = recording._Runs(), np.sort(rng.integers(0, len(t), size=8))
-        parts = [runs.filter("e", t[a:b], values[a:b], final=False) for a, b in itertools.pairwise([0, *cuts, len(t)])]
-        parts.append(runs.filter("e", t[:0], values[:0], final=True))
-        np.testing.assert_array_equal(np.concatenate([p[0] for p in parts]), once_t)
 
 
 def test_long_run_is_decimated_to_samples_holding_each_display_bins_extremes(tmp_path):
@@ -598,18 +567,6 @@ def test_a_reference_recording_is_the_full_recording(check_and_reference, writte
     assert sorted(_view_names(ref_path)) == sorted(_view_names(plain_path)) == sorted(_view_names(written[1]))
 
 
-def test_check_run_role_and_reference_name_from_the_attributes():
-    ds = xr.Dataset(attrs={"model": "two-roller", "case": "nominal", "mode": 2})
-    assert not recording.is_check_run(ds) and not recording.is_check_run(ds.assign_attrs(variant="reference"))
-    assert recording.is_check_run(ds.assign_attrs(variant="half-amplitude"))
-    beyond = ds.assign_attrs(variant="half-step", run_id="two-roller__nominal__beyond__mode2__A0.1__half-step")
-    assert recording.reference_recording(beyond) == "two-roller__nominal__beyond__mode2__A0.1__reference.rrd"
-    # a run_id that is not "<reference's>__<variant>": the reference run named by model, case and mode
-    assert recording.reference_recording(ds.assign_attrs(variant="half-step", run_id="x")) == (
-        "the reference run of two-roller/nominal/2"
-    )
-
-
 def test_scene_option_overrides_the_role(tmp_path):
     ds = _as_run(synthetic_trajectory(duration=0.01), "half-amplitude")
     full, bare = tmp_path / "full.rrd", tmp_path / "bare.rrd"
@@ -618,78 +575,3 @@ def test_scene_option_overrides_the_role(tmp_path):
     assert "rollers/circles" in _read(full)[0] and "rollers/circles" not in _read(bare)[0]
     with pytest.raises(ValueError, match="scene = 1"):
         recording.RecordingWriter(duration=1.0, scene=1)
-
-
-# -- the writer's own Arrow columns against rerun's conversion (issue 12: write time) -------------------------
-
-
-def _arrow(columns) -> list[tuple[str, pa.Array]]:
-    return [(str(c.component_descriptor()), c.as_arrow_array()) for c in columns]
-
-
-def test_arrow_columns_equal_reruns_own_conversion():
-    rng = np.random.default_rng(7)
-    counts = np.array([2, 0, 1, 3])  # points per row, an empty row included
-    points = rng.normal(size=(int(counts.sum()), 2))
-    ours = recording._Column(rr.Points2D.descriptor_positions(), recording._vec2_array(points), counts)
-    assert _arrow([ours]) == _arrow(rr.Points2D.columns(positions=points).partition(counts))
-
-    lengths = np.array([3, 1, 5, 2, 2])  # points per strip; rows of 2 and 3 strips
-    strip_points = rng.normal(size=(int(lengths.sum()), 2))
-    strips = np.split(strip_points, np.cumsum(lengths)[:-1])
-    ours = recording._Column(rr.LineStrips2D.descriptor_strips(), recording._strips_array(strip_points, lengths), [2, 3])
-    assert _arrow([ours]) == _arrow(rr.LineStrips2D.columns(strips=strips).partition([2, 3]))
-
-    values = rng.normal(size=(4, 3))
-    ours = recording._Column(rr.Scalars.descriptor_scalars(), pa.array(values.reshape(-1)), 3)
-    assert _arrow([ours]) == _arrow(rr.Scalars.columns(scalars=values.reshape(-1)).partition([3] * 4))
-
-
-def test_sticking_point_colours_are_reruns_rgba():
-    """The colours packed by the writer (0xRRGGBBAA) read back as rerun's own conversion of the same RGB triples."""
-    rgb = np.array([recording._ROLLER_COLOURS[r] for r in ("upper", "lower")], dtype=np.uint8)
-    ours = (rgb.astype(np.uint32) @ np.array([1 << 24, 1 << 16, 1 << 8], dtype=np.uint32)) | np.uint32(255)
-    theirs = rr.components.ColorBatch(rgb).as_arrow_array().to_numpy()
-    assert np.array_equal(ours, theirs)
-
-
-def test_rows_of_a_scene_are_the_scene_of_those_rows():
-    """The first block's frames are taken from the scene of the whole block (RecordingWriter._start)."""
-    from calstudy.presentation.scene import scene
-
-    for model in ("two-roller", "single-slip", "two-roller-stick"):
-        ds = synthetic_trajectory(model, amplitude=250e-6, duration=0.03, growth=-1.0)
-        rows = np.arange(0, ds.sizes["time"], 7)
-        whole = recording._scene_rows(scene(ds, exaggeration=50.0), rows)
-        direct = scene(ds.isel(time=rows), exaggeration=50.0)
-        assert np.array_equal(whole.time, direct.time)
-        for view, names in (("rollers", ("centres", "line_of_centres")), ("nip", ("paper", "surfaces", "nip_marks", "sticking"))):
-            for name in names:
-                a, b = getattr(getattr(whole, view), name), getattr(getattr(direct, view), name)
-                assert np.array_equal(a, b, equal_nan=True), (model, view, name)
-
-
-def _extrema_by_sorting(bins: np.ndarray, values: np.ndarray) -> np.ndarray:
-    """extrema_indices by a stable sort per column (the writer's route before issue 12's write-time work)."""
-    n = len(bins)
-    values = values.reshape(n, -1)
-    starts = np.flatnonzero(np.r_[True, bins[1:] != bins[:-1]])
-    counts = np.diff(np.r_[starts, n])
-    keep = np.repeat(counts <= 2, counts)
-    for column in values.T:
-        order = np.lexsort((column, bins))
-        keep[order[starts]] = True
-        keep[order[starts + counts - 1]] = True
-    return np.flatnonzero(keep)
-
-
-@pytest.mark.parametrize("seed", range(20))
-def test_extrema_indices_pick_the_samples_a_stable_sort_picks_ties_included(seed):
-    rng = np.random.default_rng(seed)
-    n, m = int(rng.integers(1, 400)), int(rng.integers(1, 5))
-    bins = np.sort(rng.integers(0, max(1, n // int(rng.integers(1, 30))), size=n))
-    values = rng.integers(-3, 4, size=(n, m)).astype(float)  # many ties
-    values[rng.random((n, m)) < 0.1] *= -0.0  # signed zeros compare equal
-    assert np.array_equal(recording.extrema_indices(bins, values), _extrema_by_sorting(bins, values))
-    values[rng.random((n, m)) < 0.05] = np.nan  # the sorting route itself
-    assert np.array_equal(recording.extrema_indices(bins, values), _extrema_by_sorting(bins, values))

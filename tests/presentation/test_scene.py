@@ -1,7 +1,7 @@
 """Tests of calstudy.presentation.scene: the 2D drawing geometry follows the nip geometry of the models.
 
 Also home of :func:`synthetic_trajectory`, a trajectory dataset in the format of
-``calstudy.studies.simulation`` (used by ``test_recording.py`` too).
+``calstudy.studies.simulation`` (used by ``test_recording.py`` and ``test_recording_entities.py`` too).
 """
 
 from __future__ import annotations

@@ -8,8 +8,9 @@ import numpy as np
 import pytest
 import xarray as xr
 
+from calstudy.data.axes import SweepSpec
 from calstudy.data.netcdf import read_dataset, write_dataset
-from calstudy.data.schema import DatasetFormatError, ScanRange, SweepSpec, Tolerances
+from calstudy.data.schema import DatasetFormatError, ScanRange, Tolerances
 from calstudy.physics.models import get_model
 from calstudy.studies import sweep as sw
 from calstudy.studies.beyond import amplitude_study
@@ -101,7 +102,8 @@ def test_beyond_slip_speeds_and_compression_round_trip(tmp_path) -> None:
 def test_scan_box_round_trips(tmp_path) -> None:
     back = _round_trip(random_stability_scan("two-roller", samples=10, seed=2), tmp_path, "scan")
     box = back.calstudy.box
-    assert box["kby"] == ScanRange(*SCAN_BOX["kby"]) and box["kby"].log is True
+    kby = SCAN_BOX["kby"]
+    assert box["kby"] == ScanRange(kby.start, kby.stop, kby.log) and box["kby"].log is True
     assert set(box) == set(SCAN_BOX) | {"d1x", "d1y", "d2x", "d2y"}  # the bearing dampings are sampled too (issue 10)
     assert back.calstudy.attr("seed") == 2
 

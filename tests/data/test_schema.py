@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
+from calstudy.data.axes import SweepSpec
 from calstudy.data.netcdf import read_dataset, write_dataset
 from calstudy.data.schema import (
     ATTRIBUTES,
@@ -26,7 +27,7 @@ from calstudy.studies.scan import random_stability_scan
 from calstudy.studies.verification import COLUMNS, verify
 
 
-def _spec(two_axes: bool) -> sw.SweepSpec:
+def _spec(two_axes: bool) -> SweepSpec:
     axes = [{"name": "d_scale", "keys": ["d1x", "d1y"], "relative": True, "start": 0.5, "stop": 2.0, "num": 3}]
     if two_axes:
         axes.append({"name": "kby_value", "keys": ["kby"], "start": 1e9, "stop": 1e11, "num": 3, "spacing": "log"})

@@ -1,11 +1,12 @@
-"""Mode tracking through veerings and crossings (STUDY §5)."""
+"""Mode tracking through veerings and crossings (STUDY §5); all rows of a grid at once."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from calstudy.numerics.tracking import mac_matrix, track_modes, track_modes_2d
+from calstudy.numerics import tracking
+from calstudy.numerics.tracking import mac_matrix, track_modes, track_modes_2d, track_rows
 
 
 def _family(coupling: float, k2: np.ndarray, shuffle: bool = True) -> tuple[np.ndarray, np.ndarray]:
@@ -73,3 +74,37 @@ def test_two_dimensional_tracking_is_consistent_along_both_axes() -> None:
     for i in range(5):
         for k in range(31):
             assert np.all(np.diag(mac_matrix(ref, tracked[i, k])) > 0.999)
+
+
+def _random_rows(rows: int, steps: int, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Slowly moving eigenvalues that cross and veer, shuffled per step as LAPACK would return them."""
+    rng = np.random.default_rng(12)
+    base = np.cumsum(rng.normal(scale=0.3, size=(rows, steps, n)) + 1j * rng.normal(scale=0.3, size=(rows, steps, n)), axis=1)
+    shapes = rng.normal(size=(rows, steps, n, n)) + 1j * rng.normal(size=(rows, steps, n, n))
+    shuffle = np.argsort(rng.random((rows, steps, n)), axis=-1)
+    return np.take_along_axis(base, shuffle, axis=-1), np.take_along_axis(shapes, shuffle[:, :, None, :], axis=-1)
+
+
+def test_row_tracking_of_random_spectra_is_track_modes() -> None:
+    lam, shapes = _random_rows(6, 40, 4)
+    perm = track_rows(lam, shapes)
+    for i in range(len(lam)):
+        np.testing.assert_array_equal(perm[i], track_modes(lam[i], shapes[i]))
+
+
+def test_row_tracking_of_many_modes_calls_track_modes_per_row(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Above ALL_ASSIGNMENTS_MAX_MODES the rows are tracked one by one, to the same permutations."""
+    lam, shapes = _random_rows(3, 20, 4)
+    every = track_rows(lam, shapes)
+    monkeypatch.setattr(tracking, "ALL_ASSIGNMENTS_MAX_MODES", 3)
+    np.testing.assert_array_equal(track_rows(lam, shapes), every)
+
+
+def test_mac_of_a_stack_is_the_mac_of_each_matrix() -> None:
+    rng = np.random.default_rng(3)
+    a = rng.normal(size=(5, 4, 3)) + 1j * rng.normal(size=(5, 4, 3))
+    b = rng.normal(size=(5, 4, 3)) + 1j * rng.normal(size=(5, 4, 3))
+    stacked = mac_matrix(a, b)
+    for k in range(5):
+        np.testing.assert_array_equal(stacked[k], mac_matrix(a[k], b[k]))
+    assert np.all((0 <= stacked) & (stacked <= 1 + 1e-15))

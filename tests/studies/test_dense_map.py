@@ -1,9 +1,11 @@
 """Dense stability maps (issue 12): row tracking in the chunks, the streamed merge, batched boundary roots.
 
 Each route is checked against an independent one: the row tracker against
-:func:`calstudy.numerics.tracking.track_modes` row by row, the merged map against
+:func:`calstudy.numerics.tracking.track_modes` row by row on a map (random spectra:
+``tests/numerics/test_tracking.py``), the merged map against
 :func:`calstudy.numerics.tracking.track_modes_2d` on every point's mode shapes (the route the
-merge replaces), :func:`calstudy.studies.sweep.brentq_many` against SciPy's ``brentq`` itself.
+merge replaces); the boundary roots are roots, and SciPy's ``find_root`` would move one of them
+(why the batch Brent stays, :mod:`calstudy.numerics.roots`).
 """
 
 from __future__ import annotations
@@ -12,21 +14,14 @@ import math
 
 import numpy as np
 import pytest
-from scipy.optimize import brentq
 
 from calstudy.data.netcdf import write_dataset
 from calstudy.numerics.eigen import eigenanalysis, roundoff_tolerance
 from calstudy.numerics.linearization import linearize
-from calstudy.numerics.tracking import track_modes, track_modes_2d
+from calstudy.numerics.roots import RTOL, axis_xtol, brentq_many
+from calstudy.numerics.tracking import track_modes, track_modes_2d, track_rows
 from calstudy.physics.models import get_model
-from calstudy.studies.sweep import (
-    assemble_linear,
-    brentq_many,
-    grid_dataset,
-    linear_chunk,
-    sweep_spec_from_config,
-    track_rows,
-)
+from calstudy.studies.sweep import assemble_linear, grid_dataset, linear_chunk, sweep_spec_from_config
 
 #: Both rollers driving, ω1 tuned through ω2 (config.yaml's both_driving, coarse): a map with a boundary.
 BOTH_DRIVING = {
@@ -67,20 +62,6 @@ def test_row_tracking_is_track_modes_on_each_row(both_driving) -> None:
     lam, _, shapes = _point_eigen(spec, grid)
     perm = track_rows(lam, shapes)
     for i in range(lam.shape[0]):
-        np.testing.assert_array_equal(perm[i], track_modes(lam[i], shapes[i]))
-
-
-def test_row_tracking_of_random_spectra_is_track_modes() -> None:
-    rng = np.random.default_rng(12)
-    rows, steps, n = 6, 40, 4
-    # slowly moving eigenvalues that cross and veer, shuffled per step as LAPACK would return them
-    base = np.cumsum(rng.normal(scale=0.3, size=(rows, steps, n)) + 1j * rng.normal(scale=0.3, size=(rows, steps, n)), axis=1)
-    shapes = rng.normal(size=(rows, steps, n, n)) + 1j * rng.normal(size=(rows, steps, n, n))
-    shuffle = np.argsort(rng.random((rows, steps, n)), axis=-1)
-    lam = np.take_along_axis(base, shuffle, axis=-1)
-    shapes = np.take_along_axis(shapes, shuffle[:, :, None, :], axis=-1)
-    perm = track_rows(lam, shapes)
-    for i in range(rows):
         np.testing.assert_array_equal(perm[i], track_modes(lam[i], shapes[i]))
 
 
@@ -139,31 +120,70 @@ def test_boundary_points_are_roots_of_the_largest_growth_rate(both_driving) -> N
         assert abs(float(lam.real.max())) < 1e-6 * float(np.abs(lam).max())
 
 
-def test_brentq_many_returns_scipy_brentq_bit_for_bit() -> None:
-    """Each bracket gives exactly brentq's root (same steps), whatever else is solved in the batch."""
-    funcs = [
-        lambda x: x**3 - 2.0 * x - 5.0,
-        lambda x: math.cos(x) - x,
-        lambda x: math.exp(x) - 10.0,
-        lambda x: math.tanh(50.0 * (x - 0.3)) + 1e-3,
-        lambda x: (x - 1.0) ** 5,
-        lambda x: x,
-    ]
-    brackets = [(2.0, 3.0), (0.0, 1.0), (0.0, 5.0), (-1.0, 1.0), (0.0, 1.7), (-1.0, 0.5)]
-    xtols = [1e-12, 1e-14, 2e-12, 1e-9, 1e-12, 1e-12]
-    expected = [brentq(f, a, b, xtol=t, rtol=1e-10) for f, (a, b), t in zip(funcs, brackets, xtols, strict=True)]
-    calls: list[int] = []
+#: The stick_soft_paper map of config.yaml: on its grid line k_by/k_by0 = 10^(-1/12) (row 35 of 37)
+#: max σ crosses zero three times between ω2/ω2,0 = 0.55 and 0.575 (grid points 10 and 11 of 49).
+SOFT_PAPER = {
+    "model": "two-roller-stick",
+    "parameters": {"slip1": 0.02, "slip2": 0.02},
+    "axes": [
+        {"name": "omega2_scale", "keys": ["omega2"], "relative": True, "spacing": "linear", "start": 0.3, "stop": 1.5, "num": 49},
+        {"name": "kby_scale", "keys": ["kby"], "relative": True, "spacing": "log", "start": 1.0e-3, "stop": 1.0, "num": 37},
+    ],
+}
 
-    def batch(index: np.ndarray, x: np.ndarray) -> np.ndarray:
-        calls.append(len(x))
-        return np.array([funcs[i](v) for i, v in zip(index, x, strict=True)])
 
-    lo, hi = zip(*brackets, strict=True)
-    got = brentq_many(batch, lo, hi, xtols, 1e-10)
-    assert [float(g) for g in got] == expected
-    assert max(calls) == 2 * len(funcs)  # both ends of every bracket in the first batch
-    with pytest.raises(ValueError, match="different signs"):
-        brentq_many(batch, [3.0], [4.0], [1e-12], 1e-10)
+def test_find_root_would_move_a_boundary_point_where_a_grid_line_crosses_three_times() -> None:
+    """Why the boundary keeps the batch Brent (:func:`calstudy.numerics.roots.brentq_many`) rather than
+    :func:`scipy.optimize.elementwise.find_root`: on a grid line of the default study's stick_soft_paper
+    map with three roots between two grid points, Chandrupatla's method (find_root) converges to the
+    first, Brent's to the third; the stored boundary point would move by more than 1 % (far beyond the
+    1e-10 of scripts/compare_results.py). Both are roots; the batch Brent is kept because the stored maps
+    were made with it, and it is the brentq of every other root on an axis."""
+    from scipy.optimize.elementwise import find_root
+
+    spec = sweep_spec_from_config("soft", SOFT_PAPER)
+    model = get_model(spec.model)
+    lo, hi = (float(v) for v in spec.axes[0].values[10:12])
+    fixed = spec.axes[1].values[35]
+    xtol = axis_xtol(lo, hi, False)
+
+    def smax(x: np.ndarray) -> np.ndarray:
+        p = spec.parameters_at([np.asarray(x, float), np.full(np.shape(x), fixed)])
+        return eigenanalysis(linearize(model, p)).eigenvalues.real.max(axis=-1)
+
+    s = smax(np.linspace(lo, hi, 201))
+    assert np.count_nonzero(np.sign(s[:-1]) != np.sign(s[1:])) == 3  # three roots in the bracket
+    brent = brentq_many(lambda index, x: smax(x), [lo], [hi], [xtol], RTOL)[0]
+    chandrupatla = float(find_root(smax, (lo, hi), tolerances={"xatol": xtol, "xrtol": RTOL}).x)
+    for root in (brent, chandrupatla):
+        assert abs(float(smax(np.array([root]))[0])) < 1e-6
+    assert abs(brent - 0.5657) < 1e-3 and abs(chandrupatla - 0.5580) < 1e-3
+    assert abs(brent - chandrupatla) / brent > 1e-2
+
+
+def test_the_map_boundary_is_found_by_brentq_on_each_grid_line(both_driving) -> None:
+    """Every boundary point of the map is the root scipy's brentq finds on its grid line (the batch changes no root)."""
+    from scipy.optimize import brentq
+
+    spec, _, lin = both_driving
+    model = get_model(spec.model)
+    a0, a1 = spec.axes
+    b0, b1 = lin[f"boundary_{a0.name}"].values, lin[f"boundary_{a1.name}"].values
+    k = len(b0) // 2  # one point, along whichever axis it was found
+
+    def smax(x0: float, x1: float) -> float:
+        return float(eigenanalysis(linearize(model, spec.parameters_at([np.asarray(x0), np.asarray(x1)]))).eigenvalues.real.max())
+
+    on_grid0 = np.isclose(b0[k], a0.values, rtol=0, atol=0).any()
+    axis, value, other = (a1, b1[k], b0[k]) if on_grid0 else (a0, b0[k], b1[k])
+    j = int(np.searchsorted(axis.values, value))
+    lo, hi = axis.values[j - 1], axis.values[j]
+    if axis is a1:
+        g = lambda u: smax(other, math.exp(u))  # noqa: E731  (a1 is the log axis d_scale)
+        root = math.exp(brentq(g, math.log(lo), math.log(hi), xtol=axis_xtol(lo, hi, True), rtol=RTOL))
+    else:
+        root = brentq(lambda x: smax(x, other), lo, hi, xtol=axis_xtol(lo, hi, False), rtol=RTOL)
+    assert root == pytest.approx(value, rel=1e-9)
 
 
 def test_a_dense_map_figure_is_rasterised_and_hatches_exactly_the_invalid_cells(both_driving, monkeypatch) -> None:

@@ -39,6 +39,16 @@ def test_box_samples_are_those_of_the_undamped_scan(scans):
     assert int(scans["undamped"]["damping_only_unstable"].sum()) == 0
 
 
+def test_box_samples_are_uniform_on_the_scan_axes(scans):
+    """Each key is sampled uniformly on its axis (calstudy.data.axes.Axis): log-uniform on a log axis."""
+    ds = scans["damped"]
+    for key, axis in SCAN_BOX.items():
+        values = np.abs(ds[key].values) if key.startswith("slip") else ds[key].values  # slips: a random sign
+        u = axis.to_unit(values)
+        assert np.all((u >= 0) & (u <= 1)), key
+        assert abs(float(np.mean(u)) - 0.5) < 0.06, key  # 400 draws: standard error 0.014
+
+
 def test_damping_only_samples_recomputed_without_damping(scans):
     """Each 'only with damping' sample is unstable as scanned and not unstable at zero damping (recomputed here)."""
     ds = scans["damped"]

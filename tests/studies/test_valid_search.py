@@ -5,11 +5,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from calstudy.studies.valid_search import BoxDimension, box_from_config, search_box, valid_search
+from calstudy.data.axes import Axis, box_from_config
+from calstudy.studies.valid_search import search_box, valid_search
 
 BOX = {
-    "a": BoxDimension("a", ("a",), 0.0, 1.0, "linear", False),
-    "b": BoxDimension("b", ("b",), 1e-2, 1e2, "log", True),
+    "a": Axis.between("a", ("a",), 0.0, 1.0),
+    "b": Axis.between("b", ("b",), 1e-2, 1e2, spacing="log", relative=True),
 }
 
 
@@ -41,7 +42,7 @@ def test_no_valid_point():
 
 
 def test_box_errors_name_the_key():
-    with pytest.raises(ValueError, match=r"validity.search.box.two-roller.k.keys = 'nope'"):
+    with pytest.raises(ValueError, match=r"validity\.search\.boxes\.two-roller\.k\.keys = 'nope'"):
         box_from_config("two-roller", {"k": {"keys": ["nope"], "low": 0.1, "high": 1.0}})
     with pytest.raises(ValueError, match="low"):
         box_from_config("two-roller", {"k": {"keys": ["kby"], "low": 0.0, "high": 1.0}})

@@ -16,6 +16,10 @@ assurance criterion of the mode shapes. Within a veering the eigenvalue term
 keeps each label on its continuous branch; at a crossing, where both
 assignments are equally close in λ, the shapes decide.
 
+:func:`track_modes` follows one path of steps; :func:`track_modes_2d` a grid (the first column,
+then every row); :func:`track_rows` every row of a grid at once, minimising the same cost over
+every assignment at once for a few modes (a stability map's chunk, :mod:`calstudy.studies.sweep`).
+
 Examples
 --------
 >>> import numpy as np
@@ -27,29 +31,36 @@ Examples
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
-__all__ = ["mac_matrix", "track_modes", "track_modes_2d"]
+__all__ = ["ALL_ASSIGNMENTS_MAX_MODES", "SHAPE_WEIGHT", "mac_matrix", "track_modes", "track_modes_2d", "track_rows"]
 
 #: Weight of the shape term against the eigenvalue term.
 SHAPE_WEIGHT = 1.0
+#: Modes up to which :func:`track_rows` tries every assignment at once (n! of them) instead of one
+#: :func:`scipy.optimize.linear_sum_assignment` per step.
+ALL_ASSIGNMENTS_MAX_MODES = 6
 
 
 def mac_matrix(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Modal assurance criterion between the columns of ``a`` and of ``b`` (``(ndof, n)`` each).
+    """Modal assurance criterion between the columns of ``a`` and of ``b`` (``(..., ndof, n)`` each).
 
-    ``MAC_ij = |a_iᴴ b_j|² / (|a_i|² |b_j|²)`` in [0, 1].
+    ``MAC_ij = |a_iᴴ b_j|² / (|a_i|² |b_j|²)`` in [0, 1], over the leading axes at once.
     """
-    num = np.abs(np.conj(a).T @ b) ** 2
-    den = np.outer(np.sum(np.abs(a) ** 2, axis=0), np.sum(np.abs(b) ** 2, axis=0))
+    num = np.abs(np.conj(a).swapaxes(-1, -2) @ b) ** 2
+    den = np.sum(np.abs(a) ** 2, axis=-2)[..., :, None] * np.sum(np.abs(b) ** 2, axis=-2)[..., None, :]
     return num / np.where(den > 0, den, 1.0)
 
 
 def _nearest_gap(lam: np.ndarray) -> np.ndarray:
-    d = np.abs(lam[:, None] - lam[None, :])
-    np.fill_diagonal(d, np.inf)
-    gap = d.min(axis=1)
+    """Distance of each eigenvalue to the nearest other one on the last axis (``|λ|`` where none is apart)."""
+    d = np.abs(lam[..., :, None] - lam[..., None, :])
+    n = lam.shape[-1]
+    d[..., np.arange(n), np.arange(n)] = np.inf
+    gap = d.min(axis=-1)
     fallback = np.maximum(np.abs(lam), 1e-300)
     return np.where(np.isfinite(gap) & (gap > 0), gap, fallback)
 
@@ -105,3 +116,50 @@ def track_modes_2d(eigenvalues: np.ndarray, shapes: np.ndarray, weight: float = 
         perm[i, 0] = first[i]
         perm[i, 1:] = row[1:]
     return perm
+
+
+def track_rows(eigenvalues: np.ndarray, shapes: np.ndarray, weight: float = SHAPE_WEIGHT) -> np.ndarray:
+    """:func:`track_modes` along the second axis of every row, all rows at once.
+
+    Parameters
+    ----------
+    eigenvalues
+        ``(rows, steps, n)``.
+    shapes
+        ``(rows, steps, ndof, n)``, mode shapes as columns.
+    weight
+        Weight of the MAC term.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``perm`` ``(rows, steps, n)``: ``perm[r]`` is ``track_modes(eigenvalues[r], shapes[r])``.
+        The same cost (extrapolated-eigenvalue distance over the nearest gap, plus ``weight``
+        (1 - MAC)) is minimised over every one of the ``n!`` assignments at once, for up to
+        :data:`ALL_ASSIGNMENTS_MAX_MODES` modes (the optimum
+        :func:`scipy.optimize.linear_sum_assignment` finds, unless two assignments cost exactly
+        the same); more modes: one call of :func:`track_modes` per row.
+    """
+    rows, steps, n = eigenvalues.shape
+    if n > ALL_ASSIGNMENTS_MAX_MODES:
+        perm = np.empty((rows, steps, n), dtype=int)
+        for r in range(rows):
+            perm[r] = track_modes(eigenvalues[r], shapes[r], weight)
+        return perm
+    assignments = np.array(list(itertools.permutations(range(n))), dtype=int)  # (P, n)
+    picks = np.zeros((n * n, len(assignments)))  # picks[i n + j, p] = 1 where assignment p maps mode i to column j
+    picks[np.arange(n)[None, :] * n + assignments, np.arange(len(assignments))[:, None]] = 1.0
+    lam = np.ascontiguousarray(np.swapaxes(eigenvalues, 0, 1))  # (steps, rows, n): each step contiguous
+    vec = np.ascontiguousarray(np.swapaxes(shapes, 0, 1))
+    perm = np.empty((steps, rows, n), dtype=int)
+    perm[0] = np.arange(n)
+    for k in range(1, steps):
+        prev = np.take_along_axis(lam[k - 1], perm[k - 1], axis=-1)
+        pred = prev if k < 2 else 2.0 * prev - np.take_along_axis(lam[k - 2], perm[k - 2], axis=-1)
+        gap = _nearest_gap(prev)
+        dist = (np.abs(pred[:, :, None] - lam[k][:, None, :]) / gap[:, :, None]) ** 2
+        mac = mac_matrix(np.take_along_axis(vec[k - 1], perm[k - 1][:, None, :], axis=-1), vec[k])
+        cost = dist + weight * (1.0 - mac)
+        total = cost.reshape(rows, n * n) @ picks  # (rows, P): the cost of every assignment
+        perm[k] = assignments[np.argmin(total, axis=-1)]
+    return np.ascontiguousarray(np.swapaxes(perm, 0, 1))

@@ -30,6 +30,7 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
+from calstudy.data.axes import Axis
 from calstudy.data.schema import build_dataset, parameter_variable
 from calstudy.numerics.eigen import Eigenanalysis, eigenanalysis, least_stable_frequency_hz
 from calstudy.numerics.linearization import linearize
@@ -47,15 +48,25 @@ __all__ = [
     "scan_classes",
 ]
 
-#: Scanned ranges: (low, high, log-uniform?). Slips get a random sign (driven or driving).
-SCAN_BOX: dict[str, tuple[float, float, bool]] = {
-    "omega1": (2 * np.pi * 5.0, 2 * np.pi * 60.0, False),
-    "omega2": (2 * np.pi * 5.0, 2 * np.pi * 60.0, False),
-    "m2": (2000.0, 40000.0, True),
-    "kby": (8.5e8, 8.5e12, True),
-    "mu": (0.0, 0.9, False),
-    "slip1": (1e-3, 1e-1, True),
-    "slip2": (1e-3, 1e-1, True),
+
+def _range(key: str, low: float, high: float, log: bool) -> Axis:
+    """One key's scanned range (absolute values; uniform in the logarithm where ``log``)."""
+    return Axis.between(key, (key,), low, high, spacing="log" if log else "linear")
+
+
+#: Scanned ranges, one key each (sampled uniformly on the axis: log-uniform on a log axis).
+#: Slips get a random sign (driven or driving).
+SCAN_BOX: dict[str, Axis] = {
+    a.name: a
+    for a in (
+        _range("omega1", 2 * np.pi * 5.0, 2 * np.pi * 60.0, False),
+        _range("omega2", 2 * np.pi * 5.0, 2 * np.pi * 60.0, False),
+        _range("m2", 2000.0, 40000.0, True),
+        _range("kby", 8.5e8, 8.5e12, True),
+        _range("mu", 0.0, 0.9, False),
+        _range("slip1", 1e-3, 1e-1, True),
+        _range("slip2", 1e-3, 1e-1, True),
+    )
 }
 _DAMPING_KEYS = ("d1x", "d1y", "d2x", "d2y", "dx", "dy")
 #: The exclusive classes of a scan sample (:func:`scan_classes`), least to most unstable.
@@ -111,10 +122,10 @@ def random_stability_scan(
     keys = {s.key for s in model.specs} - set(model.premise_keys)  # premise-only keys (e.g. the sticking models' mu) not sampled
     rng = np.random.default_rng(seed)
     overrides: dict[str, np.ndarray] = {}
-    for key, (lo, hi, log) in SCAN_BOX.items():
+    for key, axis in SCAN_BOX.items():
         if key not in keys:
             continue
-        vals = np.exp(rng.uniform(np.log(lo), np.log(hi), samples)) if log else rng.uniform(lo, hi, samples)
+        vals = axis.from_unit(rng.random(samples))  # rng.uniform(start, stop) draws start + (stop - start) u, the same
         if key.startswith("slip"):
             vals = vals * rng.choice([-1.0, 1.0], samples)
         overrides[key] = vals
@@ -122,7 +133,8 @@ def random_stability_scan(
     # the damping draws come after the box's, so the box samples are those of the undamped scan
     for key in damping_keys:
         if damping_high > 0:
-            d = TABLE1_DAMPING * np.exp(rng.uniform(np.log(damping_low), np.log(damping_high), samples))
+            axis = Axis.between(key, (key,), damping_low, damping_high, spacing="log", relative=True)
+            d = axis.overrides({key: TABLE1_DAMPING}, axis.from_unit(rng.random(samples)))[key]
             d[rng.uniform(size=samples) < damping_zero_fraction] = 0.0
         else:
             d = np.zeros(samples)
@@ -158,7 +170,7 @@ def random_stability_scan(
         premise_margin=margins,
         valid=valid,
     )
-    box = dict(SCAN_BOX)
+    box = {key: (a.start, a.stop, a.log) for key, a in SCAN_BOX.items()}
     if damping_high > 0:
         box.update({key: (damping_low * TABLE1_DAMPING, damping_high * TABLE1_DAMPING, True) for key in damping_keys})
     note = (

@@ -55,7 +55,7 @@ from calstudy.numerics.eigen import Eigenanalysis
 from calstudy.numerics.integrator import INTEGRATOR, STABILITY_THETA, EquationsOfMotion, integrate_fixed_step
 from calstudy.physics.models import NipModel
 from calstudy.physics.parameters import Parameters
-from calstudy.studies.sweep import premise_margins
+from calstudy.studies.sweep_points import premise_margins
 
 __all__ = [
     "COORDINATES",

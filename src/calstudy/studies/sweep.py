@@ -1,18 +1,19 @@
-"""Declared parameter sweeps: grids, vectorised eigenanalysis, tracked modes, critical values.
+"""The sweep's linear stage: grids, chunked eigenanalysis, the merge with tracked modes and critical values.
 
-A sweep is declared (in ``config/*.yaml``), not coded: a model, base
-parameters, and one or two axes, each setting one or several parameter keys
-(absolute values, or factors on the base values). The pipeline's stages map
-onto these functions:
+One idea, the linear stage of a declared sweep, so longer than most modules. A sweep is
+declared (in ``config/*.yaml``), not coded: a model, base parameters, and one or two axes, each
+setting one or several parameter keys (absolute values, or factors on the base values;
+:mod:`calstudy.data.axes`). The pipeline's stages map onto these functions:
 
-* :func:`sweep_spec_from_config` — parse and validate a config entry (every
-  grid point's parameters are checked; errors name ``sweeps.<name>...``).
+* :func:`sweep_spec_from_config` — parse and validate a config entry (every grid point's
+  parameters are checked; errors name ``sweeps.<name>...``; :mod:`calstudy.data.axes`).
 * :func:`grid_dataset` — the parameter grid as a Dataset.
 * :func:`linear_chunk` — eigenanalysis of one chunk of the flattened grid
-  (chunks make a large sweep spread over cluster jobs).
+  (chunks make a large sweep spread over cluster jobs; :mod:`calstudy.studies.sweep_points`).
 * :func:`assemble_linear` — merge the chunks, follow the modes through the
   sweep (:mod:`calstudy.numerics.tracking`), and locate where growth rates cross zero
-  by root-finding on the linearised model (STUDY §5), not by reading the grid.
+  by root-finding on the linearised model (STUDY §5, :mod:`calstudy.studies.critical`), not by
+  reading the grid.
 * :func:`nominal_dataset` — the eigenvalues of one parameter point.
 
 Every linear and nominal dataset says where the model can be believed (issue 8): the
@@ -42,7 +43,6 @@ Examples
 from __future__ import annotations
 
 import contextlib
-import itertools
 import math
 import os
 from collections.abc import Iterator, Mapping, Sequence
@@ -50,13 +50,11 @@ from typing import Any
 
 import numpy as np
 import xarray as xr
-from scipy.optimize import brentq
 
 import calstudy.data  # noqa: F401  (registers the ds.calstudy accessor)
+from calstudy.data.axes import SweepSpec, sweep_spec_from_config
 from calstudy.data.netcdf import open_dataset
 from calstudy.data.schema import (
-    Axis,
-    SweepSpec,
     axis_variable,
     boundary_variable,
     build_dataset,
@@ -65,21 +63,29 @@ from calstudy.data.schema import (
 )
 from calstudy.numerics.eigen import eigenanalysis, least_stable_frequency_hz, roundoff_tolerance
 from calstudy.numerics.linearization import linearize
-from calstudy.numerics.tracking import SHAPE_WEIGHT, track_modes
+from calstudy.numerics.tracking import track_modes, track_rows
 from calstudy.physics.models import NipModel, get_model
-from calstudy.physics.parameters import ParameterError, Parameters
-from calstudy.physics.premises import applicable_premises, premises, quasi_stationary_margin
+from calstudy.physics.parameters import Parameters
+from calstudy.physics.premises import applicable_premises
+from calstudy.studies.critical import critical_values, stability_boundary
+from calstudy.studies.sweep_points import (
+    BLOCK,
+    eigen_block,
+    grid_blocks,
+    grid_mode_validity,
+    grid_premise_margins,
+    mode_label,
+    mode_validity,
+    premise_margins,
+    reference_index,
+)
 
 __all__ = [
     "COORDINATES",
-    "Axis",
-    "SweepSpec",
     "assemble_linear",
     "grid_dataset",
     "linear_chunk",
-    "mode_validity",
     "nominal_dataset",
-    "premise_margins",
     "spec_from_grid",
     "sweep_spec_from_config",
 ]
@@ -88,119 +94,10 @@ COORDINATES = (
     "x along the paper's travel; y of each roller measured away from the paper "
     "(upper roller up, lower roller down); displacements from the prestressed steady state"
 )
-#: Grid points linearised at once (bounds the memory of the vectorised stage).
-BLOCK = 2048
 #: Grid points evaluated at once by :func:`grid_dataset` (bounds the memory of the check of every point).
 GRID_BLOCK = 2**16
 #: Grid points of a stability map whose mode shapes a chunk holds at once (rows tracked together).
 ROW_BLOCK_POINTS = 2**18
-#: Modes up to which the row tracking tries every assignment at once (n! of them) instead of one
-#: :func:`scipy.optimize.linear_sum_assignment` per step.
-ALL_ASSIGNMENTS_MAX_MODES = 6
-
-
-def _where(name: str, i: int | None, field: str) -> str:
-    return f"sweeps.{name}" + (f".axes[{i}]" if i is not None else "") + (f".{field}" if field else "")
-
-
-def sweep_spec_from_config(
-    name: str, entry: Mapping[str, Any], base: Mapping[str, float] | None = None, *, check_points: bool = True
-) -> SweepSpec:
-    """Parse a sweep entry of the config and check every grid point's parameters.
-
-    Parameters
-    ----------
-    name
-        The sweep's key under ``sweeps:``.
-    entry
-        ``{"model", "parameters" (optional), "axes": [{"name", "keys", "relative", "start", "stop",
-        "num", "spacing" (linear|log), "long_name", "units"}]}``.
-    base
-        The model's base overrides (``models.<model>`` of the config); ``entry["parameters"]``
-        is merged over them.
-    check_points
-        False: check the corners' keys only, not every grid point (for a caller that checks them
-        itself while it evaluates them, as :func:`grid_dataset` does).
-
-    Raises
-    ------
-    ValueError
-        With the config location (``sweeps.<name>.axes[i].<field>``), the value and what is allowed.
-    """
-    model_name = entry.get("model")
-    try:
-        model = get_model(str(model_name))
-    except ParameterError as exc:
-        raise ValueError(f"{_where(name, None, 'model')}: {exc}") from None
-    merged = {**dict(base or {}), **dict(entry.get("parameters") or {})}
-    try:
-        model.parameters(merged)
-    except ParameterError as exc:
-        raise ValueError(f"{_where(name, None, 'parameters')}: {exc}") from None
-    raw_axes = entry.get("axes") or []
-    if not 1 <= len(raw_axes) <= 2:
-        raise ValueError(f"{_where(name, None, 'axes')} = {len(raw_axes)} axes is not allowed: one or two axes")
-    known = {s.key for s in model.specs}
-    axes = []
-    for i, ax in enumerate(raw_axes):
-        keys = tuple(ax.get("keys") or [])
-        if not keys:
-            raise ValueError(f"{_where(name, i, 'keys')} = [] is not allowed: at least one parameter key")
-        for key in keys:
-            if key not in known:
-                raise ValueError(
-                    f"{_where(name, i, 'keys')} = {key!r} is not allowed: unknown key for model {model.name!r}; "
-                    f"known keys: {', '.join(sorted(known))}"
-                )
-        spacing = ax.get("spacing", "linear")
-        num = int(ax.get("num", 2))
-        start, stop = float(ax["start"]), float(ax["stop"])
-        if num < 1:
-            raise ValueError(f"{_where(name, i, 'num')} = {num} is not allowed: num must be >= 1")
-        if spacing == "log":
-            for field, val in (("start", start), ("stop", stop)):
-                if not val > 0:
-                    raise ValueError(f"{_where(name, i, field)} = {val} is not allowed: log spacing needs values > 0")
-            values = np.geomspace(start, stop, num)
-        elif spacing == "linear":
-            values = np.linspace(start, stop, num)
-        else:
-            raise ValueError(f"{_where(name, i, 'spacing')} = {spacing!r} is not allowed: 'linear' or 'log'")
-        axis_name = str(ax.get("name") or "_".join(keys))
-        if not axis_name.isidentifier():
-            raise ValueError(f"{_where(name, i, 'name')} = {axis_name!r} is not allowed: must be an identifier")
-        if axis_name in known:
-            raise ValueError(
-                f"{_where(name, i, 'name')} = {axis_name!r} is not allowed: axis names must differ from parameter keys "
-                f"(the grid stores every parameter as a variable); e.g. {axis_name + '_value'!r}"
-            )
-        relative = bool(ax.get("relative", False))
-        default_unit = "1" if relative else next(s.unit for s in model.specs if s.key == keys[0])
-        axes.append(
-            Axis(
-                name=axis_name,
-                keys=keys,
-                values=values,
-                relative=relative,
-                long_name=str(ax.get("long_name") or (f"{'/'.join(keys)} relative to base" if relative else "/".join(keys))),
-                units=str(ax.get("units") or default_unit),
-                spacing=spacing,
-            )
-        )
-    if len(axes) == 2 and axes[0].name == axes[1].name:
-        raise ValueError(f"{_where(name, 1, 'name')} = {axes[1].name!r} is not allowed: axis names must differ")
-    spec = SweepSpec(name=name, model=model.name, base=merged, axes=tuple(axes))
-    if not check_points:
-        return spec
-    # check every point of the grid (ends suffice for monotone single-key checks, but keys interact)
-    mesh = np.meshgrid(*[a.values for a in spec.axes], indexing="ij")
-    try:
-        spec.parameters_at([m.ravel() for m in mesh])
-    except ParameterError as exc:
-        i = next((j for j, a in enumerate(spec.axes) if exc.key in a.keys), None)
-        field = "start/stop" if i is not None else "parameters"
-        raise ValueError(f"{_where(name, i, field)}: {exc}") from None
-    return spec
 
 
 def spec_from_grid(grid: xr.Dataset) -> SweepSpec:
@@ -229,7 +126,7 @@ def grid_dataset(spec: SweepSpec) -> xr.Dataset:
     dims = tuple(a.name for a in spec.axes)
     data = {s.key: np.empty(spec.shape) for s in model.specs}
     flat = {key: values.reshape(-1) for key, values in data.items()}
-    for sl, p in _grid_blocks(spec, GRID_BLOCK):
+    for sl, p in grid_blocks(spec, GRID_BLOCK):
         for key, values in flat.items():
             values[sl] = np.asarray(p[key], float)
     return build_dataset(
@@ -240,68 +137,6 @@ def grid_dataset(spec: SweepSpec) -> xr.Dataset:
         axes=dims,
         variables=[*(axis_variable(a) for a in spec.axes), *(parameter_variable(s) for s in model.specs)],
     )
-
-
-def premise_margins(
-    model: NipModel,
-    p: Parameters,
-    q: np.ndarray | None = None,
-    qdot: np.ndarray | None = None,
-    *,
-    frequencies_hz: np.ndarray | None = None,
-) -> tuple[tuple[str, ...], np.ndarray]:
-    """The model's premises and their margins, stacked on a last axis (one entry per premise).
-
-    Parameters
-    ----------
-    model, p
-        The model and a parameter point or batch (shape ``B``).
-    q, qdot
-        States (leading axes ``S``, last axis the dofs); default the steady state.
-    frequencies_hz
-        Modal frequencies ``(..., modes)`` for the quasi-stationary premise
-        (:func:`calstudy.physics.premises.premises`).
-
-    Returns
-    -------
-    names, margins
-        :func:`calstudy.physics.premises.applicable_premises` of the model, and the margins
-        (dimensionless, > 0: holds) with shape ``(*broadcast(B, S), len(names))``.
-    """
-    names = applicable_premises(model)
-    checks = premises(model, p, q, qdot, frequencies_hz=frequencies_hz)
-    arrays = [np.asarray(checks[name].margin, float) for name in names]
-    shape = np.broadcast_shapes(*(a.shape for a in arrays))
-    return tuple(names), np.stack([np.broadcast_to(a, shape) for a in arrays], axis=-1)
-
-
-def mode_validity(
-    model: NipModel, p: Parameters, names: Sequence[str], margin: np.ndarray, frequencies_hz: np.ndarray
-) -> np.ndarray:
-    """Per mode: every premise but the quasi-stationary one holds (``margin``, from
-    :func:`premise_margins`) and the mode's own period satisfies the quasi-stationary premise.
-
-    ``frequencies_hz`` has ``p``'s batch shape plus a trailing mode axis; returns int8 of that shape.
-    """
-    others = [i for i, name in enumerate(names) if name != "quasi_stationary_nip"]
-    rest = np.all(margin[..., others] > 0, axis=-1)
-    if "quasi_stationary_nip" not in names:
-        return np.broadcast_to(rest[..., None], np.shape(frequencies_hz)).astype(np.int8)
-    own = quasi_stationary_margin(model, p, np.asarray(frequencies_hz, float))
-    return (rest[..., None] & (own > 0)).astype(np.int8)
-
-
-def _eigen_block(model: NipModel, p: Parameters, batch_points: int | None = None) -> dict[str, np.ndarray]:
-    """Eigenvalues, condition numbers and mode shapes of the modes at ``p``: one block of ``batch_points`` in all."""
-    eig = eigenanalysis(linearize(model, p), batch_points=batch_points)
-    n = len(model.dofs)
-    lam = eig.eigenvalues[..., :n]
-    shapes = eig.mode_shapes[..., :n]  # (..., ndof, n)
-    return {
-        "lam": lam,
-        "cond": eig.condition[..., :n],
-        "shapes": np.swapaxes(shapes, -1, -2),  # (..., mode, dof)
-    }
 
 
 def _chunk_parameters(grid: xr.Dataset, model: NipModel, start: int, stop: int) -> dict[str, np.ndarray]:
@@ -331,7 +166,7 @@ def linear_chunk(grid: xr.Dataset, index: int = 0, count: int = 1) -> xr.Dataset
     (the merge tracks the modes along the whole axis with them).
 
     Two axes (a stability map): the rows (first axis) are split; the modes are tracked along
-    the second axis within each row here (:func:`track_rows`, the row's first point in LAPACK
+    the second axis within each row here (:func:`calstudy.numerics.tracking.track_rows`, the row's first point in LAPACK
     order), so the chunk stores no mode shape per point: ``mode_valid`` per point and mode, and
     the mode shapes at the *anchors* only (``anchor_shape_*``, dim ``anchor``: the first point
     of each row, from which the merge tracks the rows along the first axis, and the reference
@@ -355,7 +190,7 @@ def linear_chunk(grid: xr.Dataset, index: int = 0, count: int = 1) -> xr.Dataset
     for start in range(0, len(flat), BLOCK):
         sel = slice(start, start + BLOCK)
         p = Parameters(model.name, model.specs, {k: v[sel] for k, v in values.items()})  # checked by the grid job
-        out = _eigen_block(model, p, len(flat))
+        out = eigen_block(model, p, len(flat))
         m_sel = len(out["lam"])
         lam[start : start + m_sel] = out["lam"]
         cond[start : start + m_sel] = out["cond"]
@@ -393,7 +228,7 @@ def _map_chunk(grid: xr.Dataset, spec: SweepSpec, model: NipModel, index: int, c
     cond = np.empty((npts, n))
     modes_ok = np.empty((npts, n), np.int8)
     margin = np.empty((npts, len(names)))
-    ref = _reference_index(spec)
+    ref = reference_index(spec)
     anchors = [i * n1 for i in range(r0, r1)]
     if r0 <= ref[0] < r1 and ref[1] != 0:
         anchors.append(ref[0] * n1 + ref[1])
@@ -408,7 +243,7 @@ def _map_chunk(grid: xr.Dataset, spec: SweepSpec, model: NipModel, index: int, c
         for start in range(0, hi - lo, BLOCK):
             sel = slice(start, start + BLOCK)
             p = Parameters(model.name, model.specs, {k: v[sel] for k, v in values.items()})  # checked by the grid job
-            out = _eigen_block(model, p, npts)
+            out = eigen_block(model, p, npts)
             at = slice(lo + start, lo + start + len(out["lam"]))
             lam[at], cond[at], shapes[sel] = out["lam"], out["cond"], out["shapes"]
             _, m = premise_margins(model, p, frequencies_hz=least_stable_frequency_hz(out["lam"])[:, None])
@@ -448,307 +283,6 @@ def _map_chunk(grid: xr.Dataset, spec: SweepSpec, model: NipModel, index: int, c
             "mode_tracking": ROW_TRACKING,
         },
     )
-
-
-def _nearest_gaps(lam: np.ndarray) -> np.ndarray:
-    """:func:`calstudy.numerics.tracking` 's ``_nearest_gap`` on the last axis of every row at once."""
-    d = np.abs(lam[..., :, None] - lam[..., None, :])
-    n = lam.shape[-1]
-    d[..., np.arange(n), np.arange(n)] = np.inf
-    gap = d.min(axis=-1)
-    fallback = np.maximum(np.abs(lam), 1e-300)
-    return np.where(np.isfinite(gap) & (gap > 0), gap, fallback)
-
-
-def track_rows(eigenvalues: np.ndarray, shapes: np.ndarray, weight: float = SHAPE_WEIGHT) -> np.ndarray:
-    """:func:`calstudy.numerics.tracking.track_modes` along the second axis of every row, all rows at once.
-
-    Parameters
-    ----------
-    eigenvalues
-        ``(rows, steps, n)``.
-    shapes
-        ``(rows, steps, ndof, n)``, mode shapes as columns.
-    weight
-        Weight of the MAC term.
-
-    Returns
-    -------
-    numpy.ndarray
-        ``perm`` ``(rows, steps, n)``: ``perm[r]`` is ``track_modes(eigenvalues[r], shapes[r])``.
-        The same cost (extrapolated-eigenvalue distance over the nearest gap, plus ``weight``
-        (1 - MAC)) is minimised over every one of the ``n!`` assignments at once, for up to
-        :data:`ALL_ASSIGNMENTS_MAX_MODES` modes (the optimum
-        :func:`scipy.optimize.linear_sum_assignment` finds, unless two assignments cost exactly
-        the same); more modes: one call of :func:`track_modes` per row.
-    """
-    rows, steps, n = eigenvalues.shape
-    if n > ALL_ASSIGNMENTS_MAX_MODES:
-        perm = np.empty((rows, steps, n), dtype=int)
-        for r in range(rows):
-            perm[r] = track_modes(eigenvalues[r], shapes[r], weight)
-        return perm
-    assignments = np.array(list(itertools.permutations(range(n))), dtype=int)  # (P, n)
-    picks = np.zeros((n * n, len(assignments)))  # picks[i n + j, p] = 1 where assignment p maps mode i to column j
-    picks[np.arange(n)[None, :] * n + assignments, np.arange(len(assignments))[:, None]] = 1.0
-    lam = np.ascontiguousarray(np.swapaxes(eigenvalues, 0, 1))  # (steps, rows, n): each step contiguous
-    vec = np.ascontiguousarray(np.swapaxes(shapes, 0, 1))
-    perm = np.empty((steps, rows, n), dtype=int)
-    perm[0] = np.arange(n)
-    for k in range(1, steps):
-        prev = np.take_along_axis(lam[k - 1], perm[k - 1], axis=-1)
-        pred = prev if k < 2 else 2.0 * prev - np.take_along_axis(lam[k - 2], perm[k - 2], axis=-1)
-        gap = _nearest_gaps(prev)
-        cur = lam[k]
-        dist = (np.abs(pred[:, :, None] - cur[:, None, :]) / gap[:, :, None]) ** 2
-        a = np.take_along_axis(vec[k - 1], perm[k - 1][:, None, :], axis=-1)
-        b = vec[k]
-        num = np.abs(np.conj(a).swapaxes(-1, -2) @ b) ** 2
-        den = np.sum(np.abs(a) ** 2, axis=-2)[:, :, None] * np.sum(np.abs(b) ** 2, axis=-2)[:, None, :]
-        cost = dist + weight * (1.0 - num / np.where(den > 0, den, 1.0))
-        total = cost.reshape(rows, n * n) @ picks  # (rows, P): the cost of every assignment
-        perm[k] = assignments[np.argmin(total, axis=-1)]
-    return np.ascontiguousarray(np.swapaxes(perm, 0, 1))
-
-
-def mode_label(frequency_hz: float, shape: np.ndarray, dofs: Sequence[str]) -> str:
-    """Describe a mode: frequency and dominant degrees of freedom.
-
-    For two rollers with both ``y`` large, says whether the rollers move
-    together (``y1`` and ``y2`` of opposite sign, since ``y2`` points down)
-    or squeeze the nip.
-    """
-    w = np.abs(shape) ** 2
-    w = w / w.sum()
-    dominant = [d for d, wi in zip(dofs, w, strict=True) if wi > 0.1] or [dofs[int(np.argmax(w))]]
-    text = f"{frequency_hz:.1f} Hz, " + "+".join(dominant)
-    if {"y1", "y2"} <= set(dominant):
-        i1, i2 = list(dofs).index("y1"), list(dofs).index("y2")
-        together = np.real(shape[i1] * np.conj(shape[i2])) < 0
-        text += " (rollers moving together)" if together else " (squeezing the nip)"
-    return text
-
-
-def _reference_index(spec: SweepSpec) -> tuple[int, ...]:
-    """Grid index nearest the base point: axis value 1 for relative axes, the base value of
-    the axis's first key for absolute ones (the middle of the axis if the base lies outside)."""
-    base = get_model(spec.model).parameters(spec.base)
-    idx = []
-    for a in spec.axes:
-        target = 1.0 if a.relative else float(base[a.keys[0]])
-        if a.values.min() <= target <= a.values.max():
-            if a.spacing == "log" and target > 0:
-                idx.append(int(np.argmin(np.abs(np.log(a.values / target)))))
-            else:
-                idx.append(int(np.argmin(np.abs(a.values - target))))
-        else:
-            idx.append(len(a.values) // 2)
-    return tuple(idx)
-
-
-def _tracked_sigma(spec: SweepSpec, values: Sequence[float], target: complex) -> float:
-    """Growth rate at axis values, of the eigenvalue nearest ``target``."""
-    model = get_model(spec.model)
-    out = _eigen_block(model, spec.parameters_at([np.asarray(v) for v in values]))
-    lam = out["lam"]
-    return float(lam[np.argmin(np.abs(lam - target))].real)
-
-
-def _crossing(
-    spec: SweepSpec, lam_a: complex, lam_b: complex, a: float, b: float, log: bool, depth: int = 3
-) -> tuple[float, complex]:
-    """Root of the growth rate of the tracked mode between grid values ``a`` and ``b``.
-
-    The mode's eigenvalue is ``lam_a`` at ``a`` and ``lam_b`` at ``b`` (signs of σ differ). The
-    root-finder follows the eigenvalue nearest the midpoint ``(lam_a + lam_b)/2``; near a veering
-    or a coalescence another eigenvalue can be nearest at one end, and the bracket is lost. Then
-    the mode is continued from ``a`` to ``b`` in small steps (nearest eigenvalue to the previous
-    one) and the root is sought on the step where its σ changes sign. Returns the root and the
-    eigenvalue the root-finder followed there.
-    """
-    target = 0.5 * (lam_a + lam_b)
-    f = lambda x, t=target: _tracked_sigma(spec, [x], t)  # noqa: E731
-    if f(a) * f(b) < 0 or depth == 0:
-        return _root(f, a, b, log), target
-    xs = np.geomspace(a, b, 33) if log else np.linspace(a, b, 33)
-    out = _eigen_block(get_model(spec.model), spec.parameters_at([xs]))
-    path = [lam_a]
-    for row in out["lam"][1:]:
-        path.append(row[np.argmin(np.abs(row - path[-1]))])
-    sigma = np.real(path)
-    i = int(np.nonzero(sigma[:-1] * sigma[1:] <= 0)[0][0]) if np.any(sigma[:-1] * sigma[1:] <= 0) else 0
-    return _crossing(spec, path[i], path[i + 1], float(xs[i]), float(xs[i + 1]), log, depth - 1)
-
-
-def _max_sigma(spec: SweepSpec, values: Sequence[float]) -> float:
-    model = get_model(spec.model)
-    out = _eigen_block(model, spec.parameters_at([np.asarray(v) for v in values]))
-    return float(out["lam"].real.max())
-
-
-def _root(f, a: float, b: float, log: bool) -> float:
-    if log:
-        return math.exp(brentq(lambda u: f(math.exp(u)), math.log(a), math.log(b), xtol=1e-12, rtol=1e-10))
-    return brentq(f, a, b, xtol=1e-14 * max(abs(a), abs(b), 1.0), rtol=1e-10)
-
-
-def _signed(sigma: np.ndarray, tol: np.ndarray) -> np.ndarray:
-    """Sign of σ, 0 where it is zero within round-off (no spurious crossings)."""
-    return np.where(np.abs(sigma) <= tol, 0.0, np.sign(sigma))
-
-
-def _critical_values_1d(
-    spec: SweepSpec, lam: np.ndarray, tol: np.ndarray
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Critical value, frequency there, number of crossings and the smallest premise margin
-    at the critical value (premises evaluated at the root itself) per mode."""
-    axis = spec.axes[0]
-    n = lam.shape[-1]
-    crit = np.full(n, np.nan)
-    freq = np.full(n, np.nan)
-    min_margin = np.full(n, np.nan)
-    count = np.zeros(n, dtype=int)
-    sigma = _signed(lam.real, tol)
-    for j in range(n):
-        changes = np.nonzero(sigma[:-1, j] * sigma[1:, j] < 0)[0]
-        count[j] = len(changes)
-        if len(changes) == 0:
-            continue
-        k = changes[0]
-        a, b = axis.values[k], axis.values[k + 1]
-        v, target = _crossing(spec, lam[k, j], lam[k + 1, j], a, b, axis.spacing == "log" and a > 0)
-        crit[j] = v
-        model = get_model(spec.model)
-        p_root = spec.parameters_at([np.asarray(v)])
-        out = _eigen_block(model, p_root)
-        freq[j] = float(out["lam"][np.argmin(np.abs(out["lam"] - target))].imag / (2 * math.pi))
-        _, margin = premise_margins(model, p_root, frequencies_hz=np.array([abs(freq[j])]))
-        min_margin[j] = float(np.min(margin))
-    return crit, freq, count, min_margin
-
-
-def brentq_many(
-    f: Any, lower: Sequence[float], upper: Sequence[float], xtol: Sequence[float], rtol: float, maxiter: int = 100
-) -> np.ndarray:
-    """:func:`scipy.optimize.brentq` on many brackets at once, ``f`` evaluated for all of them in one batch.
-
-    Each bracket runs the steps of SciPy's ``brentq`` (``scipy/optimize/Zeros/brentq.c``, Brent's
-    method: inverse quadratic extrapolation, secant or bisection) in the same floating-point
-    operations, so each root is the one ``brentq(g, a, b, xtol=..., rtol=...)`` returns for the
-    same values of its function; only the calls are gathered: ``f(index, x)`` gets the indices
-    of the brackets still iterating and one abscissa each and returns their function values.
-
-    Raises
-    ------
-    ValueError
-        ``f(a)`` and ``f(b)`` of a bracket have the same sign, or ``f`` returned NaN (as brentq).
-    RuntimeError
-        A bracket did not converge within ``maxiter`` iterations.
-    """
-    count = len(lower)
-    steps = [_brent_steps(float(lower[i]), float(upper[i]), float(xtol[i]), float(rtol), maxiter) for i in range(count)]
-    roots = np.full(count, np.nan)
-    pending = {i: next(steps[i]) for i in range(count)}
-    while pending:
-        idx = np.fromiter(pending, dtype=int, count=len(pending))
-        xs = [pending[i] for i in idx]
-        sizes = [len(x) if isinstance(x, tuple) else 1 for x in xs]
-        flat = np.array([v for x in xs for v in (x if isinstance(x, tuple) else (x,))], float)
-        values = np.asarray(f(np.repeat(idx, sizes), flat), float)
-        if np.isnan(values).any():
-            raise ValueError(f"The function value at x={flat[np.isnan(values)][0]:f} is NaN; solver cannot continue.")
-        pending = {}
-        offsets = np.cumsum([0, *sizes])
-        for j, i in enumerate(idx):
-            v = values[offsets[j] : offsets[j + 1]]
-            sent = (float(v[0]), float(v[1])) if sizes[j] == 2 else float(v[0])
-            try:
-                pending[int(i)] = steps[i].send(sent)
-            except StopIteration as done:
-                roots[i] = done.value
-    return roots
-
-
-def _brent_steps(xa: float, xb: float, xtol: float, rtol: float, maxiter: int) -> Iterator[Any]:
-    """The steps of SciPy's C ``brentq`` for one bracket as a generator: yields abscissae, is sent their values."""
-    xpre, xcur = xa, xb
-    xblk, fblk, spre, scur = 0.0, 0.0, 0.0, 0.0
-    fpre, fcur = yield (xpre, xcur)
-    if fpre * fcur > 0:
-        raise ValueError("f(a) and f(b) must have different signs")
-    if fpre == 0:
-        return xpre
-    if fcur == 0:
-        return xcur
-    for _ in range(maxiter):
-        if fpre != 0 and fcur != 0 and (math.copysign(1.0, fpre) < 0) != (math.copysign(1.0, fcur) < 0):
-            xblk, fblk = xpre, fpre
-            spre = scur = xcur - xpre
-        if abs(fblk) < abs(fcur):
-            xpre, xcur, xblk = xcur, xblk, xcur
-            fpre, fcur, fblk = fcur, fblk, fcur
-        delta = (xtol + rtol * abs(xcur)) / 2
-        sbis = (xblk - xcur) / 2
-        if fcur == 0 or abs(sbis) < delta:
-            return xcur
-        if abs(spre) > delta and abs(fcur) < abs(fpre):
-            if xpre == xblk:  # interpolate
-                stry = -fcur * (xcur - xpre) / (fcur - fpre)
-            else:  # extrapolate
-                dpre = (fpre - fcur) / (xpre - xcur)
-                dblk = (fblk - fcur) / (xblk - xcur)
-                stry = -fcur * (fblk * dblk - fpre * dpre) / (dblk * dpre * (fblk - fpre))
-            if 2 * abs(stry) < min(abs(spre), 3 * abs(sbis) - delta):  # good short step
-                spre, scur = scur, stry
-            else:  # bisect
-                spre = scur = sbis
-        else:  # bisect
-            spre = scur = sbis
-        xpre, fpre = xcur, fcur
-        xcur += scur if abs(scur) > delta else (delta if sbis > 0 else -delta)
-        fcur = yield xcur
-    raise RuntimeError(f"Failed to converge after {maxiter} iterations, value is {xcur}")
-
-
-def _max_sigma_many(spec: SweepSpec, values0: np.ndarray, values1: np.ndarray) -> np.ndarray:
-    """Largest growth rate at each point ``(values0[i], values1[i])`` of the two axes (as :func:`_max_sigma`)."""
-    model = get_model(spec.model)
-    out = np.empty(len(values0))
-    for start in range(0, len(values0), BLOCK):
-        sel = slice(start, start + BLOCK)
-        out[sel] = _eigen_block(model, spec.parameters_at([values0[sel], values1[sel]]))["lam"].real.max(axis=-1)
-    return out
-
-
-def _boundary_2d(spec: SweepSpec, smax: np.ndarray, tol: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Boundary points max σ = 0 by root-finding on every grid line between two grid points of opposite sign.
-
-    First along the second axis (row by row), then along the first (column by column); each root
-    as :func:`_root` finds it (brentq, in the logarithm on a log axis), all of them at once
-    (:func:`brentq_many`: one batch of eigenanalyses per iteration).
-    """
-    a0, a1 = spec.axes
-    signs = _signed(smax, tol)
-    i_row, k_row = np.nonzero(signs[:, :-1] * signs[:, 1:] < 0)  # row i, between a1[k] and a1[k + 1]
-    j_col, k_col = np.nonzero((signs[:-1, :] * signs[1:, :] < 0).T)  # column j, between a0[k] and a0[k + 1]
-    fixed = np.concatenate([a0.values[i_row], a1.values[j_col]])
-    lo = np.concatenate([a1.values[k_row], a0.values[k_col]])
-    hi = np.concatenate([a1.values[k_row + 1], a0.values[k_col + 1]])
-    along0 = np.r_[np.zeros(len(i_row), bool), np.ones(len(j_col), bool)]  # the root lies on axis 0
-    log = np.where(along0, a0.spacing == "log", a1.spacing == "log")
-    if not len(fixed):
-        return np.empty(0), np.empty(0)
-    lo_u = np.array([math.log(v) if lg else float(v) for v, lg in zip(lo, log, strict=True)])
-    hi_u = np.array([math.log(v) if lg else float(v) for v, lg in zip(hi, log, strict=True)])
-    xtol = np.array([1e-12 if lg else 1e-14 * max(abs(a), abs(b), 1.0) for a, b, lg in zip(lo, hi, log, strict=True)])
-
-    def f(index: np.ndarray, u: np.ndarray) -> np.ndarray:
-        x = np.array([math.exp(v) if lg else v for v, lg in zip(u, log[index], strict=True)])
-        return _max_sigma_many(spec, np.where(along0[index], x, fixed[index]), np.where(along0[index], fixed[index], x))
-
-    u = brentq_many(f, lo_u, hi_u, xtol, 1e-10)
-    roots = np.array([math.exp(v) if lg else v for v, lg in zip(u, log, strict=True)])
-    return np.where(along0, roots, fixed), np.where(along0, fixed, roots)
 
 
 ChunkSource = xr.Dataset | str | os.PathLike[str]
@@ -801,15 +335,15 @@ def assemble_linear(grid: xr.Dataset, chunks: Sequence[ChunkSource]) -> xr.Datas
         cond = np.take_along_axis(cond, perm, axis=-1)
         shapes = np.take_along_axis(shapes, perm[..., None], axis=-2)
         # order the tracked modes by frequency at the reference point
-        ref = _reference_index(spec)
+        ref = reference_index(spec)
         order = np.argsort(lam[ref].imag, kind="stable")
         lam, cond, shapes = lam[..., order], cond[..., order], shapes[..., order, :]
         names, margin = _assembled_premises(spec, model, raw, lam)
-        modes_ok = _assembled_mode_validity(spec, model, names, margin, lam)
+        modes_ok = grid_mode_validity(spec, model, names, margin, lam)
         ref_shapes = shapes[ref]
     else:
         lam, cond, names, margin, modes_ok, ref_shapes = _merged_map(spec, model, chunks)
-        ref = _reference_index(spec)
+        ref = reference_index(spec)
     dims = tuple(a.name for a in spec.axes)
     labels = [mode_label(float(lam[ref][j].imag / (2 * math.pi)), ref_shapes[j], model.dofs) for j in range(n)]
     tol = roundoff_tolerance(lam, cond)
@@ -841,12 +375,12 @@ def assemble_linear(grid: xr.Dataset, chunks: Sequence[ChunkSource]) -> xr.Datas
     variables = [axis_variable(a) for a in spec.axes]
     attrs: dict[str, Any] = {}
     if len(spec.axes) == 1:
-        crit, cfreq, count, crit_margin = _critical_values_1d(spec, lam, tol)
+        crit, cfreq, count, crit_margin = critical_values(spec, lam, tol)
         data.update(critical_value=crit, critical_frequency=cfreq, crossing_count=count, critical_min_margin=crit_margin)
         variables.append(critical_value_variable(spec.axes[0]))
     else:
         imax = np.argmax(lam.real, axis=-1)[..., None]
-        b0, b1 = _boundary_2d(spec, data["max_growth_rate"], np.take_along_axis(tol, imax, axis=-1)[..., 0])
+        b0, b1 = stability_boundary(spec, data["max_growth_rate"], np.take_along_axis(tol, imax, axis=-1)[..., 0])
         found = len(b0) > 0
         if not found:
             b0, b1 = np.array([np.nan]), np.array([np.nan])
@@ -923,7 +457,7 @@ def _merged_map(
     lam, cond, margin, modes_ok = (v.reshape((n0, n1, -1)) for v in (lam, cond, margin, modes_ok))
     first_shapes = np.stack([anchor_shapes[i * n1] for i in range(n0)])  # (row, mode, dof)
     first = track_modes(lam[:, 0], np.swapaxes(first_shapes, -1, -2))
-    ref = _reference_index(spec)
+    ref = reference_index(spec)
     order = np.argsort(lam[ref][first[ref[0]]].imag, kind="stable")
     relabel = first[:, order][:, None, :]  # (row, 1, mode): raw column of each final mode
     lam = np.take_along_axis(lam, relabel, axis=-1)
@@ -934,7 +468,7 @@ def _merged_map(
     if have_modes:
         modes_ok = np.take_along_axis(modes_ok, relabel, axis=-1)
     else:
-        modes_ok = _assembled_mode_validity(spec, model, names, margin, lam)
+        modes_ok = grid_mode_validity(spec, model, names, margin, lam)
     return lam, cond, names, margin, modes_ok, ref_shapes
 
 
@@ -945,38 +479,13 @@ def _describe_chunk(chunk: xr.Dataset) -> str:
     return text + (f" ({source})" if source else "")
 
 
-def _grid_blocks(spec: SweepSpec, block: int = BLOCK) -> Iterator[tuple[slice, Parameters]]:
-    """``(slice, parameters)`` over the flattened grid in blocks of ``block`` points."""
-    mesh = [m.ravel() for m in np.meshgrid(*[a.values for a in spec.axes], indexing="ij")]
-    for start in range(0, mesh[0].size, block):
-        sl = slice(start, start + block)
-        yield sl, spec.parameters_at([v[sl] for v in mesh])
-
-
-def _assembled_mode_validity(
-    spec: SweepSpec, model: NipModel, names: Sequence[str], margin: np.ndarray, lam: np.ndarray
-) -> np.ndarray:
-    """:func:`mode_validity` on the grid ``(*shape, mode)`` of the tracked modes."""
-    flat_margin = margin.reshape((-1, margin.shape[-1]))
-    flat_f = np.abs(lam.reshape((-1, lam.shape[-1])).imag) / (2 * math.pi)
-    out = np.empty(flat_f.shape, np.int8)
-    for sl, p in _grid_blocks(spec):
-        out[sl] = mode_validity(model, p, names, flat_margin[sl], flat_f[sl])
-    return out.reshape(lam.shape)
-
-
 def _assembled_premises(spec: SweepSpec, model: NipModel, raw: xr.Dataset, lam: np.ndarray) -> tuple[tuple[str, ...], np.ndarray]:
     """Premise margins on the grid ``(*shape, premise)``: from the chunks, or evaluated here
-    for chunks written without them (no tracking needed: the least stable mode is judged)."""
+    for chunks written without them (:func:`calstudy.studies.sweep_points.grid_premise_margins`)."""
     names = applicable_premises(model)
     if "premise_margin" in raw and [str(v) for v in raw["premise"].values] == list(names):
         return tuple(names), raw["premise_margin"].values.reshape((*spec.shape, len(names)))
-    flat_f = least_stable_frequency_hz(lam.reshape((-1, lam.shape[-1])))[:, None]
-    margin = np.empty((flat_f.shape[0], len(names)))
-    for sl, p in _grid_blocks(spec):
-        _, m = premise_margins(model, p, frequencies_hz=flat_f[sl])
-        margin[sl] = np.broadcast_to(m, (flat_f[sl].shape[0], len(names)))
-    return tuple(names), margin.reshape((*spec.shape, len(names)))
+    return grid_premise_margins(spec, model, lam)
 
 
 def nominal_dataset(model_name: str, overrides: Mapping[str, float] | None = None) -> xr.Dataset:

@@ -17,14 +17,15 @@ a dense scan is reproducible, finds every window wider than its spacing, and its
 sharpens the best value found. The search is a lower bound on the box's max σ: a window
 narrower than the scan's spacing can be missed, and the text says so.
 
-Each box dimension sets one or several keys together, as a factor on the base value
-(``relative: true``, sampled log-uniformly when ``spacing: log``) or as an absolute value.
+Each box dimension is a parameter axis (:class:`calstudy.data.axes.Axis`, parsed by
+:func:`calstudy.data.axes.box_from_config`): it sets one or several keys together, as a factor on
+the base value (``relative: true``, sampled log-uniformly when ``spacing: log``) or as an absolute value.
 Points the model refuses (e.g. a sticking point exactly at the nip exit) are recorded as
 refused, not as stable.
 
 Examples
 --------
->>> box = {"a": BoxDimension("a", ("a",), 0.0, 1.0, "linear", False)}
+>>> box = {"a": Axis.between("a", ("a",), 0.0, 1.0)}
 >>> def toy(values):  # objective peaks at a = 0.9, valid only for a < 0.5
 ...     a = values["a"]
 ...     return {"sigma": -((a - 0.9) ** 2), "tolerance": np.zeros_like(a), "margin": 0.5 - a}
@@ -44,6 +45,7 @@ import numpy as np
 import xarray as xr
 from scipy.stats import qmc
 
+from calstudy.data.axes import Axis, box_from_config
 from calstudy.data.schema import build_dataset
 from calstudy.numerics.eigen import eigenanalysis, least_stable_frequency_hz
 from calstudy.numerics.linearization import linearize
@@ -51,9 +53,7 @@ from calstudy.physics.models import NipModel, get_model
 from calstudy.physics.parameters import ParameterError
 
 __all__ = [
-    "BoxDimension",
     "SearchResult",
-    "box_from_config",
     "evaluate_points",
     "search_box",
     "valid_search",
@@ -63,91 +63,6 @@ METHOD = (
     "scrambled Sobol' scan of the box (seeded), then rounds of uniform sampling in boxes shrunk "
     "around the best valid samples; constraint: every premise holds (calstudy.physics.premises)"
 )
-
-
-@dataclass(frozen=True)
-class BoxDimension:
-    """One dimension of the search box.
-
-    Attributes
-    ----------
-    name
-        Identifier of the dimension (differs from the parameter keys).
-    keys
-        Parameter keys set together.
-    low, high
-        Range: factors on each key's base value (``relative``) or absolute values (SI).
-    spacing
-        ``"log"`` (log-uniform; needs ``0 < low``) or ``"linear"``.
-    relative
-        Whether ``low``/``high`` are factors on the base values.
-    """
-
-    name: str
-    keys: tuple[str, ...]
-    low: float
-    high: float
-    spacing: str = "log"
-    relative: bool = True
-
-    def to_unit(self, values: np.ndarray) -> np.ndarray:
-        """Map dimension values to ``[0, 1]``."""
-        if self.spacing == "log":
-            return (np.log(values) - math.log(self.low)) / (math.log(self.high) - math.log(self.low))
-        return (values - self.low) / (self.high - self.low)
-
-    def from_unit(self, u: np.ndarray) -> np.ndarray:
-        """Map ``[0, 1]`` to dimension values."""
-        if self.spacing == "log":
-            return np.exp(math.log(self.low) + u * (math.log(self.high) - math.log(self.low)))
-        return self.low + u * (self.high - self.low)
-
-    def as_dict(self) -> dict[str, Any]:
-        """The config form."""
-        return {"keys": list(self.keys), "low": self.low, "high": self.high, "spacing": self.spacing, "relative": self.relative}
-
-
-def box_from_config(
-    model_name: str, box: Mapping[str, Mapping[str, Any]], where: str = "validity.search.box"
-) -> dict[str, BoxDimension]:
-    """Parse and check a model's box (``name -> {keys, low, high, spacing, relative}``).
-
-    Raises
-    ------
-    ValueError
-        Naming ``where.<model>.<name>.<field>``, the value and what is allowed.
-    """
-    model = get_model(model_name)
-    known = {s.key for s in model.specs}
-    out: dict[str, BoxDimension] = {}
-    used: set[str] = set()
-    if not box:
-        raise ValueError(f"{where}.{model_name} = {{}} is not allowed: at least one dimension")
-    for name, dim in box.items():
-        at = f"{where}.{model_name}.{name}"
-        if not str(name).isidentifier() or name in known:
-            raise ValueError(f"{at} is not allowed as a name: an identifier that is not a parameter key (e.g. {name}_scale)")
-        keys = tuple(str(k) for k in dim.get("keys") or [])
-        if not keys:
-            raise ValueError(f"{at}.keys = [] is not allowed: at least one parameter key")
-        for key in keys:
-            if key not in known:
-                raise ValueError(
-                    f"{at}.keys = {key!r} is not allowed: a parameter key of {model_name}: {', '.join(sorted(known))}"
-                )
-            if key in used:
-                raise ValueError(f"{at}.keys = {key!r} is not allowed: the key is already set by another dimension")
-            used.add(key)
-        low, high = float(dim["low"]), float(dim["high"])
-        spacing = str(dim.get("spacing", "log"))
-        if spacing not in ("log", "linear"):
-            raise ValueError(f"{at}.spacing = {spacing!r} is not allowed: 'log' or 'linear'")
-        if not low < high:
-            raise ValueError(f"{at}.low = {low!r} is not allowed: low < high = {high!r}")
-        if spacing == "log" and not low > 0:
-            raise ValueError(f"{at}.low = {low!r} is not allowed: log spacing needs low > 0")
-        out[str(name)] = BoxDimension(str(name), keys, low, high, spacing, bool(dim.get("relative", True)))
-    return out
 
 
 @dataclass
@@ -203,7 +118,7 @@ def _pick(sigma: np.ndarray, mask: np.ndarray) -> int:
 
 def search_box(
     evaluate: Evaluator,
-    box: Mapping[str, BoxDimension],
+    box: Mapping[str, Axis],
     *,
     samples: int,
     seed: int,
@@ -282,17 +197,16 @@ def search_box(
     )
 
 
-def _overrides(model: NipModel, base: Mapping[str, float], box: Mapping[str, BoxDimension], values: Mapping[str, np.ndarray]):
+def _overrides(model: NipModel, base: Mapping[str, float], box: Mapping[str, Axis], values: Mapping[str, np.ndarray]):
     p0 = model.parameters(dict(base))
     out: dict[str, Any] = dict(base)
     for name, dim in box.items():
-        for key in dim.keys:
-            out[key] = values[name] * float(p0[key]) if dim.relative else values[name]
+        out.update(dim.overrides(p0, values[name]))
     return out
 
 
 def evaluate_points(
-    model_name: str, base: Mapping[str, float], box: Mapping[str, BoxDimension], values: Mapping[str, np.ndarray]
+    model_name: str, base: Mapping[str, float], box: Mapping[str, Axis], values: Mapping[str, np.ndarray]
 ) -> dict[str, np.ndarray]:
     """Max σ, its round-off bound, the premises and the least stable mode's frequency at each sample.
 
@@ -353,7 +267,7 @@ def evaluate_points(
 
 def valid_search(
     model_name: str,
-    box: Mapping[str, Mapping[str, Any]] | Mapping[str, BoxDimension],
+    box: Mapping[str, Mapping[str, Any]] | Mapping[str, Axis],
     *,
     base: Mapping[str, float] | None = None,
     samples: int = 4096,
@@ -380,7 +294,7 @@ def valid_search(
 
     model = get_model(model_name)
     base = dict(base or {})
-    dims = dict(box) if all(isinstance(d, BoxDimension) for d in box.values()) else box_from_config(model_name, box)
+    dims = dict(box) if all(isinstance(d, Axis) for d in box.values()) else box_from_config(model_name, box)
     result = search_box(
         lambda v: evaluate_points(model_name, base, dims, v),
         dims,
@@ -447,7 +361,7 @@ def valid_search(
             "model": model.name,
             "seed": seed,
             "method": METHOD,
-            "search_box": {n: d.as_dict() for n, d in dims.items()},
+            "search_box": {n: d.range_dict() for n, d in dims.items()},
             "parameters": p0.as_floats(),
             "valid_instability_found": found,
             "best_sample": int(result.best),

@@ -3,15 +3,17 @@
 #   snakemake -j2 reports                              # the full default study (config/config.yaml)
 #   snakemake -j2 reports --configfile config/ci.yaml  # the same study, coarse (CI)
 #
-# One .smk per step under workflow/rules/; each workflow/scripts/<step>.py is a few lines that
-# call the step's function in calstudy.pipeline.steps (the same function as `calstudy run STEP`);
-# the configuration schema is package data (workflow/schemas/config.schema.yaml links to it).
+# One .smk per stage under workflow/rules/; every rule runs workflow/scripts/step.py, which maps the
+# job onto the declaration of the step its params name (calstudy.pipeline.steps: the same function
+# and the same command as `calstudy run STEP`); the configuration schema is package data
+# (workflow/schemas/config.schema.yaml links to it).
 # Each rule's params hold a digest of the calstudy sources its step imports and the settings
 # it needs: a code or config edit reruns exactly the jobs it affects.
 # Paths to the repository's own files are resolved from this file's directory, so the
 # workflow runs from any working directory (--directory/-d) and can be included from another
 # Snakefile: results/, reports/, logs/ and benchmarks/ are written below the working directory.
 
+import glob
 import os
 
 from snakemake.utils import min_version
@@ -40,13 +42,8 @@ rule reports:
         unpack(reports_inputs),
 
 
-include: "workflow/rules/report.smk"
-include: "workflow/rules/grid.smk"
-include: "workflow/rules/linear.smk"
-include: "workflow/rules/nominal.smk"
-include: "workflow/rules/figures.smk"
-include: "workflow/rules/simulate.smk"
-include: "workflow/rules/validity.smk"
-include: "workflow/rules/coincidence.smk"
-include: "workflow/rules/damping.smk"
-include: "workflow/rules/hypotheses.smk"
+# Every other .smk under workflow/rules/ is a stage: a new one is picked up without an edit here.
+for _stage in sorted(glob.glob(os.path.join(workflow.current_basedir.get_path_or_uri(secret_free=True), "workflow", "rules", "*.smk"))):
+    if os.path.basename(_stage) not in ("common.smk", "targets.smk"):
+
+        include: _stage

@@ -10,7 +10,7 @@ import xarray as xr
 
 from calstudy.data.netcdf import config_sha256, read_dataset
 from calstudy.pipeline.config import load_config
-from calstudy.pipeline.steps import STEPS
+from calstudy.pipeline.steps import step_names
 from calstudy.studies.sweep import nominal_dataset
 
 REPO = Path(__file__).resolve().parents[1]
@@ -20,7 +20,7 @@ def _calstudy(*args: str, cwd: Path) -> subprocess.CompletedProcess[str]:
     return subprocess.run([sys.executable, "-m", "calstudy", *args], capture_output=True, text=True, cwd=cwd, timeout=300)
 
 
-def test_every_step_has_a_command_and_a_workflow_script():
+def test_every_step_has_a_command():
     import argparse
 
     from calstudy.cli import build_parser
@@ -28,26 +28,24 @@ def test_every_step_has_a_command_and_a_workflow_script():
     parser = build_parser()
     (sub,) = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
     (steps,) = [a for a in sub.choices["run"]._actions if isinstance(a, argparse._SubParsersAction)]
-    assert list(steps.choices) == list(STEPS)
-    for step in STEPS:
-        assert (REPO / "workflow" / "scripts" / f"{step}.py").exists(), step  # the workflow calls the same step
+    assert sorted(steps.choices) == step_names() and len(step_names()) > 30
     proc = _calstudy("run", "grid", "--help", cwd=REPO)
-    assert proc.returncode == 0 and "--sweep" in proc.stdout, proc.stderr
+    assert proc.returncode == 0 and "--sweep" in proc.stdout and "--configfile" in proc.stdout, proc.stderr
 
 
 def test_run_nominal_writes_the_step_output_with_its_command_in_the_history(tmp_path):
     config = REPO / "config" / "config.yaml"
-    out = tmp_path / "nominal.nc"
-    proc = _calstudy(
-        "run", "nominal", "--configfile", str(config), "--model", "two-roller", "--output", "nominal.nc", cwd=tmp_path
-    )
+    from calstudy.physics.models import MODELS
+
+    outputs = [f"{m}.nc" for m in MODELS]
+    proc = _calstudy("run", "nominal", "--configfile", str(config), "--outputs", *outputs, cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
-    ds = read_dataset(out)
+    ds = read_dataset(tmp_path / "two-roller.nc")
     cfg = load_config([config])
     direct = nominal_dataset("two-roller", cfg["models"].get("two-roller", {}))
     xr.testing.assert_equal(ds.drop_attrs(), direct.drop_attrs())
     assert ds.attrs["config_sha256"] == config_sha256(cfg)
-    assert ds.attrs["history"].endswith(f"calstudy run nominal --configfile {config} --model two-roller --output nominal.nc"), (
+    assert ds.attrs["history"].endswith(f"calstudy run nominal --configfile {config} --outputs {' '.join(outputs)}"), (
         ds.attrs["history"]
     )
 

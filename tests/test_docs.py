@@ -375,6 +375,15 @@ def test_every_docs_file_named_exists() -> None:
     assert missing == []
 
 
+#: A worked example that adds files to the repository (docs/pipeline.md, "Adding a step"): its files
+#: and commands do not exist until the reader makes them; tests/pipeline/test_adding_a_step.py runs it.
+_EXAMPLE = re.compile(r"<!-- example -->.*?<!-- /example -->", re.S)
+
+
+def _outside_examples(doc: Path) -> str:
+    return _EXAMPLE.sub("", doc.read_text(encoding="utf-8"))
+
+
 _REPO_PATH = re.compile(r"`((?:src|tests|scripts|workflow|config|profiles|docs)/[\w./-]+?)(?:::(\w+))?`")
 
 
@@ -382,7 +391,7 @@ _REPO_PATH = re.compile(r"`((?:src|tests|scripts|workflow|config|profiles|docs)/
 def test_files_and_tests_a_doc_names_exist(doc: Path) -> None:
     """A repository file a doc names in backticks exists; a ``tests/…py::test_name`` names a test function there."""
     missing = []
-    for m in _REPO_PATH.finditer(doc.read_text(encoding="utf-8")):
+    for m in _REPO_PATH.finditer(_outside_examples(doc)):
         path, test = m.group(1).rstrip("./"), m.group(2)
         if any(ch in path for ch in "<{*"):
             continue
@@ -408,7 +417,7 @@ def test_reports_a_doc_points_to_are_pipeline_outputs() -> None:
     patterns = _output_patterns()
     unknown = []
     for doc in DOCS:
-        for m in re.finditer(r"`((?:reports|results)/[\w./<>{}*-]+)`", doc.read_text(encoding="utf-8")):
+        for m in re.finditer(r"`((?:reports|results)/[\w./<>{}*-]+)`", _outside_examples(doc)):
             name = re.sub(r"<[^>]*>|\{[^}]*\}", "*", m.group(1)).rstrip("/")
             if not any(
                 fnmatch.fnmatch(name, pat) or fnmatch.fnmatch(pat, name) or pat.startswith(name + "/") for pat in patterns
@@ -462,7 +471,7 @@ def refused_commands(text: str) -> list[str]:
 @pytest.mark.parametrize("doc", DOCS, ids=lambda p: p.relative_to(REPO).as_posix())
 def test_calstudy_commands_of_a_doc_parse(doc: Path) -> None:
     """Every ``calstudy …`` command in a doc's code blocks is accepted by today's command line."""
-    assert refused_commands(doc.read_text(encoding="utf-8")) == []
+    assert refused_commands(_outside_examples(doc)) == []
 
 
 def test_a_stale_command_is_refused() -> None:

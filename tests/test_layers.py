@@ -239,3 +239,25 @@ def test_a_package_importing_its_submodules_is_no_cycle_but_a_name_from_the_pack
     )
     package, one = "calstudy.physics.variants", "calstudy.physics.variants.one"
     assert _cycles(_import_graph(named)) == [[package, one, package]]
+
+
+def _test_folders(root: Path) -> list[str]:
+    return sorted(p.name for p in root.iterdir() if p.is_dir() and not p.name.startswith(("_", ".")))
+
+
+def test_the_tests_mirror_the_layers():
+    """``tests/<layer>/`` for each layer that has a test, ``tests/pipeline/`` for the pipeline; nothing else."""
+    tests = Path(__file__).parent
+    allowed = {*LAYERS, "pipeline"}
+    folders = _test_folders(tests)
+    assert set(folders) <= allowed, f"test folders that are no layer: {sorted(set(folders) - allowed)}"
+    assert set(LAYERS) <= set(folders), f"layers without tests: {sorted(set(LAYERS) - set(folders))}"
+    top = sorted(p.name for p in tests.glob("test_*.py"))
+    # at the top: the package-wide tests (cli, layers, README, docs) only
+    assert set(top) <= {"test_cli.py", "test_cli_variants.py", "test_layers.py", "test_readme_commands.py", "test_docs.py"}, top
+
+
+def test_the_mirror_check_finds_a_folder_that_is_no_layer(tmp_path):
+    for name in ("physics", "helpers", "__pycache__"):
+        (tmp_path / name).mkdir()
+    assert set(_test_folders(tmp_path)) - {*LAYERS, "pipeline"} == {"helpers"}

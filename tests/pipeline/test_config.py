@@ -10,7 +10,7 @@ import yaml
 
 from calstudy.pipeline import settings
 from calstudy.pipeline.config import SCHEMA, ConfigError, check_config, load_config, merge, plan, validate
-from calstudy.pipeline.run import add_run_parser
+from calstudy.pipeline.run import add_run_parser, run_step
 
 REPO = Path(__file__).resolve().parents[2]
 DEFAULT = REPO / "config" / "config.yaml"
@@ -63,7 +63,8 @@ def test_ci_config_loads_like_the_workflow_and_gives_the_verification_cases():
     cases = p.verification_cases["two-roller"]
     assert cases["nominal"] == config["models"].get("two-roller", {})
     assert cases["undamped"]["d1x"] == 0.0
-    assert settings.verify(config, cases)["periods"] == config["verification"]["periods"]
+    s = settings.verify(config, "two-roller", p)
+    assert s["cases"] == cases and s["periods"] == config["verification"]["periods"]
 
 
 def test_sweep_ends_are_the_full_grid_ends():
@@ -156,5 +157,5 @@ def test_an_interior_bad_point_passes_the_parse_and_stops_the_grid_job_before_wr
         ["run", "grid", *[a for f in files for a in ("--configfile", f)], "--sweep", "slip_upper", "--output", str(out)]
     )
     with pytest.raises(ValueError, match=r"sweeps\.slip_upper\.axes\[0\]\.start/stop: slip1 = .* is not allowed: .*nip exit"):
-        args.run_step(args)
+        run_step(args)
     assert not out.exists()

@@ -47,7 +47,7 @@ def test_the_closure_follows_imports_transitively_with_their_packages():
 
 def test_the_closure_counts_lazy_imports(tmp_path, monkeypatch):
     """An import inside a function is part of the closure (it runs when the function does)."""
-    assert "calstudy.pipeline.config" in module_imports("calstudy.pipeline.run")  # imported inside _config()
+    assert "calstudy.pipeline.config" in module_imports("calstudy.pipeline.study")  # imported inside Study.plan
     files = _names(module_sources("calstudy.pipeline.run"))
     assert "pipeline/config.py" in files and "studies/sweep.py" in files  # config.plan imports sweep lazily
 

@@ -534,12 +534,3 @@ def test_report_has_the_nonlinear_sections(run, report):
     verification = html.split('<section id="nonlinear_verification">')[1].split("</section>")[0]
     assert "data:image/png;base64," in verification and 'href="verification.csv"' in verification
     assert html.count("<section id=") == len(set(re.findall(r'<section id="([^"]+)">', html)))
-
-
-def test_verification_jobs_split_as_the_step_says():
-    """simulate.smk's batch size and slot count are the step's (the scripts cut the inputs by them)."""
-    from calstudy.pipeline.steps.verify import BATCH_CASES, SLOTS
-
-    text = (REPO / "workflow" / "rules" / "simulate.smk").read_text()
-    assert re.search(r"^VERIFY_BATCH_CASES = (\d+)$", text, re.M).group(1) == str(BATCH_CASES)
-    assert re.search(r"^VERIFY_SLOTS = (\d+)$", text, re.M).group(1) == str(len(SLOTS))

@@ -407,7 +407,7 @@ def test_standard_figure_sections_and_the_page_take_their_titles_from_the_text_l
 
 
 def test_extra_sections_are_ordered_by_prefix_and_keep_their_order_within_one():
-    from calstudy.pipeline.steps.report import SECTION_ORDER, ordered_extras
+    from calstudy.pipeline.report_page import SECTION_ORDER, ordered_extras
 
     given = ["beyond_linear_b", "x_unknown", "mechanism", "damping", "beyond_linear_a", "coincidence", "validity"]
     got = list(ordered_extras({k: f"{k}.md" for k in given}))

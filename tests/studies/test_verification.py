@@ -197,20 +197,21 @@ def test_rows_say_whether_the_premises_hold_along_the_reference_run(nominal) -> 
 def test_split_jobs_give_the_table_and_trajectories_of_one_run(tmp_path) -> None:
     """The workflow's jobs (two batches, a refinement round's two slots, the merge) write the same
     table and trajectory files as step ``verify`` in one process, value for value (issue 12)."""
+    from calstudy.pipeline import verification_jobs as step
     from calstudy.pipeline.provenance import Provenance
-    from calstudy.pipeline.steps import verify as step
+    from calstudy.pipeline.verification_batches import SLOTS
 
     # the weakly damped 212 Hz mode misses its uncertainty target over 4 periods: a refinement round runs
     cases = {"weak": {"dx": 10.0, "dy": 10.0}, "nominal": {}, "stiff": {"dx": 10.0, "dy": 10.0, "kby": 1.2e12}}
     settings = dict(model="single-slip", cases=cases, periods=4, refinements=1, recordings=False)
     prov = Provenance("", "test")
-    step.run(**settings, output=str(tmp_path / "one.nc"), trajectories=str(tmp_path / "one"), provenance=prov)
+    step.verify_whole(**settings, output=str(tmp_path / "one.nc"), trajectories=str(tmp_path / "one"), provenance=prov)
     tables, parts = [], []
     for i in range(2):
         tables.append(str(tmp_path / f"batch{i}.nc"))
         parts.append(str(tmp_path / f"batch{i}"))
         step.run_batch(**settings, index=i, count=2, output=tables[-1], trajectories=parts[-1], provenance=prov)
-    slots = [str(tmp_path / f"round1_slot{s}") for s in range(len(step.SLOTS))]
+    slots = [str(tmp_path / f"round1_slot{s}") for s in range(len(SLOTS))]
     for s, folder in enumerate(slots):
         step.run_refinement(**settings, round_index=1, slot=s, tables=tables, earlier=[], trajectories=folder, provenance=prov)
     assert all(any(Path(f).iterdir()) for f in slots)  # both slots had runs to do
@@ -242,7 +243,7 @@ def test_split_jobs_give_the_table_and_trajectories_of_one_run(tmp_path) -> None
 
 
 def test_batches_are_contiguous_and_cover_every_case() -> None:
-    from calstudy.pipeline.steps.verify import BATCH_CASES, batch_cases, batch_count
+    from calstudy.pipeline.verification_batches import BATCH_CASES, batch_cases, batch_count
 
     names = [f"c{i}" for i in range(18)]
     count = batch_count(names)

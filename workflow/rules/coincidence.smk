@@ -17,18 +17,13 @@ rule coincidence:
     output:
         "results/coincidence/{model}.nc",
     params:
-        code=step_digest("coincidence"),
-        settings=lambda wildcards: settings.as_json(settings.coincidence(config, wildcards.model)),
-    threads: 1
+        **step_params("coincidence"),
     log:
         "logs/coincidence/{model}.log",
     benchmark:
         "benchmarks/coincidence/{model}.tsv"
-    resources:
-        mem_mb=2000,
-        runtime=10,
     script:
-        "../scripts/coincidence.py"
+        "../scripts/step.py"
 
 
 rule coincidence_figure:
@@ -38,17 +33,13 @@ rule coincidence_figure:
         condition=report("reports/coincidence_condition.png", caption="../report/coincidence.rst", category="8. Sec. 2: coincidence and damping"),
         secular=report("reports/coincidence_secular.png", caption="../report/coincidence.rst", category="8. Sec. 2: coincidence and damping"),
     params:
-        code=step_digest("coincidence_figure"),
-    threads: 1
+        **step_params("coincidence_figure"),
     log:
         "logs/coincidence/figure.log",
     benchmark:
         "benchmarks/coincidence/figure.tsv"
-    resources:
-        mem_mb=2000,
-        runtime=10,
     script:
-        "../scripts/coincidence_figure.py"
+        "../scripts/step.py"
 
 
 rule coincidence_summary:
@@ -57,23 +48,11 @@ rule coincidence_summary:
     output:
         md="reports/coincidence.md",
     params:
-        code=step_digest("coincidence_summary"),
-    threads: 1
+        **step_params("coincidence_summary"),
     log:
         "logs/coincidence/summary.log",
     benchmark:
         "benchmarks/coincidence/summary.tsv"
-    resources:
-        mem_mb=2000,
-        runtime=10,
     script:
-        "../scripts/coincidence_summary.py"
+        "../scripts/step.py"
 
-
-REPORT_EXTRA_INPUTS.update(
-    {
-        "coincidence": "reports/coincidence.md",
-        "coincidence_figure_condition": "reports/coincidence_condition.png",
-        "coincidence_figure_secular": "reports/coincidence_secular.png",
-    }
-)

@@ -20,9 +20,13 @@ from snakemake.exceptions import WorkflowError
 from calstudy.physics.models import MODELS
 from calstudy.pipeline import settings
 from calstudy.pipeline.config import ConfigError, check_config, read_yaml
+from calstudy.pipeline.declaration import rule_params
+from calstudy.pipeline.study import Study
 from calstudy.pipeline.provenance import CONFIGFILES_ENV
+from calstudy.pipeline.layout import report_inputs as layout_report_inputs
 from calstudy.physics.variants import variant_module
 from calstudy.pipeline.sources import display_path, step_digest
+from calstudy.pipeline.steps import declared
 
 #: The repository (where docs/, workflow/ and config/ live), whatever the working directory.
 REPO = os.path.normpath(os.path.join(workflow.current_basedir.get_path_or_uri(secret_free=True), "..", ".."))
@@ -39,9 +43,10 @@ NOMINAL_MODELS = list(MODELS)
 FIGURES = config["figures"]
 #: All config files in the order they are merged; for the stand-alone commands written into the
 #: outputs' provenance (an environment variable, not a param: a path must not rerun a job).
-os.environ[CONFIGFILES_ENV] = json.dumps(
-    [display_path(p) for p in [os.path.join(REPO, "config", "config.yaml"), *map(str, workflow.overwrite_configfiles)]]
-)
+CONFIGFILES = [display_path(p) for p in [os.path.join(REPO, "config", "config.yaml"), *map(str, workflow.overwrite_configfiles)]]
+os.environ[CONFIGFILES_ENV] = json.dumps(CONFIGFILES)
+#: The configuration and its plan, as the steps' declarations take them (calstudy.pipeline.declaration).
+STUDY = Study(config, CONFIGFILES, plan=PLAN)
 VERIFY_MODELS = list(config["verification"]["models"])
 BEYOND_CASES = list(config["beyond"]["cases"])
 SCAN_MODELS = list(config["scan"]["models"])
@@ -73,41 +78,19 @@ def paper_figure_data(wildcards) -> str:
     return f"results/linear/{FIGURES[key]}.nc"
 
 
-#: The reST captions the report reads (workflow/report/<name>.rst).
-CAPTIONS = [
-    repo_file("workflow", "report", f"{n}.rst")
-    for n in ("paper_figure", "stability_map", "sweep", "verification", "beyond", "scan", "coincidence", "damping", "validity")
-]
-
-#: Extra inputs of the report, by name (filled by simulate.smk and the later stages); the report orders
-#: them by key prefix (calstudy.pipeline.steps.report.SECTION_ORDER); see report.smk.
-REPORT_EXTRA_INPUTS = {}
+def step_params(name: str, **extra) -> dict:
+    """A rule's params for step ``name``: the step, the digest of its sources, its settings (its declaration), and ``extra``."""
+    return {**rule_params(declared(name), STUDY, step_digest(name)), **extra}
 
 
 def report_inputs(wildcards) -> dict:
-    """Inputs of the report, by name; ``REPORT_EXTRA_INPUTS`` (filled by later stages) is merged in."""
-    inputs = {
-        "nominal": [f"results/nominal/{m}.nc" for m in NOMINAL_MODELS],
-        "linear": [f"results/linear/{s}.nc" for s in SWEEPS],
-        "grids": [f"results/grid/{s}.nc" for s in SWEEPS],
-        "figures": [f"reports/figure{i}.png" for i in (6, 7, 8)],
-        "vectors": [f"reports/figure{i}.svg" for i in (6, 7, 8)],
-        "maps": [f"reports/stability_map_{s}.png" for s in FIGURES["stability_maps"]],
-        "root_loci": [f"reports/sweep_{s}.png" for s in FIGURES["root_loci"]],
-        "errata": repo_file("docs", "errata.md"),
-        "captions": CAPTIONS,
-    }
-    inputs.update(REPORT_EXTRA_INPUTS)
-    return inputs
+    """Inputs of the report, by name (calstudy.pipeline.layout.report_inputs)."""
+    return layout_report_inputs(STUDY, REPO)
 
 
 # -- input functions of the later stages (Snakemake's lint wants rules and functions apart) ----------
-# Verification (simulate.smk): VERIFY_BATCHES, VERIFY_SLOTS and PLAN are defined there and read when
-# the DAG is built.
-
-
-def verify_settings(wildcards) -> str:
-    return settings.as_json(settings.verify(config, PLAN.verification_cases[wildcards.model]))
+# Verification (simulate.smk): VERIFY_BATCHES and VERIFY_SLOTS are defined there and read when the
+# DAG is built.
 
 
 def verify_batch_tables(wildcards) -> list[str]:

@@ -20,18 +20,13 @@ rule damping:
     output:
         "results/damping/{damping_case}.nc",
     params:
-        code=step_digest("damping"),
-        settings=lambda wildcards: settings.as_json(settings.damping(config, wildcards.damping_case)),
-    threads: 1
+        **step_params("damping"),
     log:
         "logs/damping/{damping_case}.log",
     benchmark:
         "benchmarks/damping/{damping_case}.tsv"
-    resources:
-        mem_mb=2000,
-        runtime=20,
     script:
-        "../scripts/damping.py"
+        "../scripts/step.py"
 
 
 rule damping_figure:
@@ -40,17 +35,13 @@ rule damping_figure:
     output:
         png=report("reports/damping.png", caption="../report/damping.rst", category="8. Sec. 2: coincidence and damping"),
     params:
-        code=step_digest("damping_figure"),
-    threads: 1
+        **step_params("damping_figure"),
     log:
         "logs/damping/figure.log",
     benchmark:
         "benchmarks/damping/figure.tsv"
-    resources:
-        mem_mb=2000,
-        runtime=10,
     script:
-        "../scripts/damping_figure.py"
+        "../scripts/step.py"
 
 
 rule damping_summary:
@@ -59,22 +50,11 @@ rule damping_summary:
     output:
         md="reports/damping.md",
     params:
-        code=step_digest("damping_summary"),
-    threads: 1
+        **step_params("damping_summary"),
     log:
         "logs/damping/summary.log",
     benchmark:
         "benchmarks/damping/summary.tsv"
-    resources:
-        mem_mb=2000,
-        runtime=10,
     script:
-        "../scripts/damping_summary.py"
+        "../scripts/step.py"
 
-
-REPORT_EXTRA_INPUTS.update(
-    {
-        "damping": "reports/damping.md",
-        "damping_figure": "reports/damping.png",
-    }
-)

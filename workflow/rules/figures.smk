@@ -16,19 +16,14 @@ rule paper_figure:
         png=report("reports/figure{n}.png", caption="../report/paper_figure.rst", category="1. The paper's Figures 6-8"),
         vector="reports/figure{n}.svg",
     params:
-        code=step_digest("figure"),
+        **step_params("figure"),
         kind=lambda wildcards: f"figure{wildcards.n}",
-        settings=settings.as_json(settings.figure(config)),
-    threads: 1
     log:
         "logs/figures/figure{n}.log",
     benchmark:
         "benchmarks/figures/figure{n}.tsv"
-    resources:
-        mem_mb=2000,
-        runtime=10,
     script:
-        "../scripts/figure.py"
+        "../scripts/step.py"
 
 
 rule stability_map:
@@ -43,19 +38,14 @@ rule stability_map:
         ),
         vector="reports/stability_map_{sweep}.svg",
     params:
-        code=step_digest("figure"),
+        **step_params("figure"),
         kind="stability_map",
-        settings=settings.as_json(settings.figure(config)),
-    threads: 1
     log:
         "logs/figures/stability_map_{sweep}.log",
     benchmark:
         "benchmarks/figures/stability_map_{sweep}.tsv"
-    resources:
-        mem_mb=2000,
-        runtime=10,
     script:
-        "../scripts/figure.py"
+        "../scripts/step.py"
 
 
 rule root_locus:
@@ -70,16 +60,11 @@ rule root_locus:
         ),
         vector="reports/sweep_{sweep}.svg",
     params:
-        code=step_digest("figure"),
+        **step_params("figure"),
         kind="sweep",
-        settings=settings.as_json(settings.figure(config)),
-    threads: 1
     log:
         "logs/figures/sweep_{sweep}.log",
     benchmark:
         "benchmarks/figures/sweep_{sweep}.tsv"
-    resources:
-        mem_mb=2000,
-        runtime=10,
     script:
-        "../scripts/figure.py"
+        "../scripts/step.py"

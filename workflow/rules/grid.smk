@@ -6,15 +6,10 @@ rule grid:
     output:
         "results/grid/{sweep}.nc",
     params:
-        code=step_digest("grid"),
-        settings=lambda wildcards: settings.as_json(settings.grid(config, wildcards.sweep)),
-    threads: 1
+        **step_params("grid"),
     log:
         "logs/grid/{sweep}.log",
     benchmark:
         "benchmarks/grid/{sweep}.tsv"
-    resources:
-        mem_mb=2000,
-        runtime=10,
     script:
-        "../scripts/grid.py"
+        "../scripts/step.py"

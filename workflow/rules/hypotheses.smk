@@ -24,9 +24,7 @@ rule hypotheses:
     output:
         "results/hypotheses/{combination}.nc",
     params:
-        code=hypothesis_digest,
-        settings=lambda wildcards: settings.as_json(settings.hypotheses(config, wildcards.combination)),
-    threads: 1
+        **step_params("hypotheses", code=hypothesis_digest),
     log:
         "logs/hypotheses/{combination}.log",
     benchmark:
@@ -35,7 +33,7 @@ rule hypotheses:
         mem_mb=2000,
         runtime=30,
     script:
-        "../scripts/hypotheses.py"
+        "../scripts/step.py"
 
 
 rule hypotheses_merge:
@@ -45,18 +43,13 @@ rule hypotheses_merge:
         nc="results/hypotheses.nc",
         csv="reports/hypotheses.csv",
     params:
-        code=step_digest("hypotheses_merge"),
-        settings=settings.as_json(settings.hypotheses_merge(config)),
-    threads: 1
+        **step_params("hypotheses_merge"),
     log:
         "logs/hypotheses/merge.log",
     benchmark:
         "benchmarks/hypotheses/merge.tsv"
-    resources:
-        mem_mb=2000,
-        runtime=10,
     script:
-        "../scripts/hypotheses_merge.py"
+        "../scripts/step.py"
 
 
 rule hypotheses_figure:
@@ -66,18 +59,13 @@ rule hypotheses_figure:
         png="reports/hypotheses.png",
         vector="reports/hypotheses.svg",
     params:
-        code=step_digest("hypotheses_figure"),
-        settings=settings.as_json(settings.figure(config)),
-    threads: 1
+        **step_params("hypotheses_figure"),
     log:
         "logs/hypotheses/figure.log",
     benchmark:
         "benchmarks/hypotheses/figure.tsv"
-    resources:
-        mem_mb=2000,
-        runtime=10,
     script:
-        "../scripts/hypotheses_figure.py"
+        "../scripts/step.py"
 
 
 rule hypotheses_summary:
@@ -86,22 +74,11 @@ rule hypotheses_summary:
     output:
         md="reports/hypotheses.md",
     params:
-        code=step_digest("hypotheses_summary"),
-    threads: 1
+        **step_params("hypotheses_summary"),
     log:
         "logs/hypotheses/summary.log",
     benchmark:
         "benchmarks/hypotheses/summary.tsv"
-    resources:
-        mem_mb=2000,
-        runtime=10,
     script:
-        "../scripts/hypotheses_summary.py"
+        "../scripts/step.py"
 
-
-REPORT_EXTRA_INPUTS.update(
-    {
-        "hypotheses": "reports/hypotheses.md",
-        "hypotheses_figure": "reports/hypotheses.png",
-    }
-)

@@ -12,9 +12,8 @@ rule linear_chunk:
     output:
         temp("results/linear/{sweep}/chunk_{chunk}.nc"),
     params:
-        code=step_digest("linear_chunk"),
+        **step_params("linear_chunk"),
         chunks=lambda wildcards: PLAN.chunk_count(config, wildcards.sweep),
-    threads: 1
     log:
         "logs/linear/{sweep}/chunk_{chunk}.log",
     benchmark:
@@ -23,7 +22,7 @@ rule linear_chunk:
         mem_mb=4000,
         runtime=60,
     script:
-        "../scripts/linear_chunk.py"
+        "../scripts/step.py"
 
 
 rule linear:
@@ -33,9 +32,7 @@ rule linear:
     output:
         "results/linear/{sweep}.nc",
     params:
-        code=step_digest("linear"),
-        compute=lambda wildcards: PLAN.chunk_count(config, wildcards.sweep) == 1,
-    threads: 1
+        **step_params("linear"),
     log:
         "logs/linear/{sweep}.log",
     benchmark:
@@ -44,4 +41,4 @@ rule linear:
         mem_mb=8000,
         runtime=60,
     script:
-        "../scripts/linear.py"
+        "../scripts/step.py"

@@ -10,10 +10,7 @@ rule nominal:
     output:
         [f"results/nominal/{m}.nc" for m in NOMINAL_MODELS],
     params:
-        code=step_digest("nominal"),
-        models=NOMINAL_MODELS,
-        settings=settings.as_json(settings.nominal(config, NOMINAL_MODELS)),
-    threads: 1
+        **step_params("nominal"),
     log:
         "logs/nominal/nominal.log",
     benchmark:
@@ -22,4 +19,4 @@ rule nominal:
         mem_mb=1000,
         runtime=10,
     script:
-        "../scripts/nominal.py"
+        "../scripts/step.py"

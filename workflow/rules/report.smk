@@ -1,7 +1,7 @@
 # Step 5 — reports/index.html (the Snakefile's target rule `reports` asks for it), one
 # self-contained page (figures embedded) with the nominal eigenvalue tables, Figures 6-8, the
-# claims table, the errata and the provenance (calstudy.pipeline.steps.report). Later stages add
-# inputs (and so report sections) through REPORT_EXTRA_INPUTS (common.smk). The whole config is
+# claims table, the errata and the provenance (calstudy.pipeline.steps.report). Its inputs, the later
+# stages' sections included, are calstudy.pipeline.layout.report_inputs (the stand-alone command's too). The whole config is
 # not a param: the step reads it from the job for the provenance section only.
 
 
@@ -15,16 +15,10 @@ rule report_html:
     output:
         "reports/index.html",
     params:
-        code=step_digest("report"),
-        settings=settings.as_json(settings.report(config)),
-        extra=lambda wildcards: list(REPORT_EXTRA_INPUTS),  # ordered by the step (SECTION_ORDER)
-    threads: 1
+        **step_params("report"),
     log:
         "logs/report/index.log",
     benchmark:
         "benchmarks/report/index.tsv"
-    resources:
-        mem_mb=2000,
-        runtime=10,
     script:
-        "../scripts/report.py"
+        "../scripts/step.py"

@@ -2,7 +2,7 @@
 # NetCDF trajectories and Rerun recordings), runs at growing amplitude, random stability scans and
 # the coupling/parameter sensitivities. Simulating, drawing and summarising are separate rules:
 # restyling a figure or rewording a summary reruns no simulation. Each adds sections to the
-# report (REPORT_EXTRA_INPUTS).
+# report (calstudy.pipeline.layout.report_sections).
 
 
 localrules:
@@ -16,8 +16,8 @@ localrules:
     nonlinear_summaries,
 
 
-# The verification of a model of more than VERIFY_BATCH_CASES cases runs as several jobs
-# (calstudy.pipeline.steps.verify): batches of cases (contiguous), then per refinement round two
+# The verification of a model of more than BATCH_CASES cases runs as several jobs
+# (calstudy.pipeline.verification_jobs): batches of cases (contiguous), then per refinement round two
 # slot jobs (the reference and half-amplitude runs, and the half-step runs, of every row still short
 # of its uncertainty target: the same length, so both cores finish together; nothing to refine, an
 # empty folder), then the merge into the model's table and trajectory folder. A model of one batch
@@ -26,11 +26,11 @@ localrules:
 # no number (scripts/compare_results.py).
 # `calstudy run verify` does the same work in one process.
 
-#: Cases per batch job; the same as calstudy.pipeline.steps.verify.BATCH_CASES (tests/pipeline/test_pipeline.py).
-VERIFY_BATCH_CASES = 5
-#: Refinement jobs per round; len(calstudy.pipeline.steps.verify.SLOTS).
-VERIFY_SLOTS = 2
-VERIFY_BATCHES = {m: max(1, -(-len(PLAN.verification_cases[m]) // VERIFY_BATCH_CASES)) for m in VERIFY_MODELS}
+from calstudy.pipeline.verification_batches import SLOTS, batch_count
+
+#: Refinement jobs per round.
+VERIFY_SLOTS = len(SLOTS)
+VERIFY_BATCHES = {m: batch_count(PLAN.verification_cases[m]) for m in VERIFY_MODELS}
 VERIFY_ROUNDS = int(config["verification"]["refinements"])
 
 
@@ -45,10 +45,8 @@ rule verification_batch:
         table=temp("results/verification/{model}/batch{batch}.nc"),
         trajectories=temp(directory("results/verification/{model}/batch{batch}")),
     params:
-        code=step_digest("verify"),
-        settings=verify_settings,
+        **step_params("verification_batch"),
         batches=lambda wildcards: VERIFY_BATCHES[wildcards.model],
-    threads: 1
     log:
         "logs/verify/{model}/batch{batch}.log",
     benchmark:
@@ -57,7 +55,7 @@ rule verification_batch:
         mem_mb=4000,
         runtime=30,
     script:
-        "../scripts/verification_batch.py"
+        "../scripts/step.py"
 
 
 rule verification_refine:
@@ -67,9 +65,7 @@ rule verification_refine:
     output:
         trajectories=temp(directory("results/verification/{model}/round{round}_slot{slot}")),
     params:
-        code=step_digest("verify"),
-        settings=verify_settings,
-    threads: 1
+        **step_params("verification_refine"),
     log:
         "logs/verify/{model}/round{round}_slot{slot}.log",
     benchmark:
@@ -78,7 +74,7 @@ rule verification_refine:
         mem_mb=4000,
         runtime=60,
     script:
-        "../scripts/verification_refine.py"
+        "../scripts/step.py"
 
 
 rule verify:
@@ -92,9 +88,7 @@ rule verify:
         table="results/verification/{model}.nc",
         trajectories=directory("results/trajectories/{model}"),
     params:
-        code=step_digest("verify"),
-        settings=verify_settings,
-    threads: 1
+        **step_params("verify"),
     log:
         "logs/verify/{model}.log",
     benchmark:
@@ -103,7 +97,7 @@ rule verify:
         mem_mb=4000,
         runtime=10,
     script:
-        "../scripts/verify.py"
+        "../scripts/step.py"
 
 
 rule verification_table:
@@ -113,17 +107,13 @@ rule verification_table:
         csv=report("reports/verification.csv", caption="../report/verification.rst", category="4. Nonlinear verification"),
         nc="results/verification.nc",
     params:
-        code=step_digest("verification_table"),
-    threads: 1
+        **step_params("verification_table"),
     log:
         "logs/verify/table.log",
     benchmark:
         "benchmarks/verify/table.tsv"
-    resources:
-        mem_mb=2000,
-        runtime=10,
     script:
-        "../scripts/verification_table.py"
+        "../scripts/step.py"
 
 
 rule verification_figure:
@@ -132,17 +122,13 @@ rule verification_figure:
     output:
         png=report("reports/verification.png", caption="../report/verification.rst", category="4. Nonlinear verification"),
     params:
-        code=step_digest("verification_figure"),
-    threads: 1
+        **step_params("verification_figure"),
     log:
         "logs/verify/figure.log",
     benchmark:
         "benchmarks/verify/figure.tsv"
-    resources:
-        mem_mb=2000,
-        runtime=10,
     script:
-        "../scripts/verification_figure.py"
+        "../scripts/step.py"
 
 
 rule verification_summary:
@@ -151,17 +137,13 @@ rule verification_summary:
     output:
         md="reports/verification.md",
     params:
-        code=step_digest("verification_summary"),
-    threads: 1
+        **step_params("verification_summary"),
     log:
         "logs/verify/summary.log",
     benchmark:
         "benchmarks/verify/summary.tsv"
-    resources:
-        mem_mb=2000,
-        runtime=10,
     script:
-        "../scripts/verification_summary.py"
+        "../scripts/step.py"
 
 
 rule beyond:
@@ -169,9 +151,7 @@ rule beyond:
         dataset="results/beyond/{case}.nc",
         trajectories=directory("results/trajectories/beyond_{case}"),
     params:
-        code=step_digest("beyond"),
-        settings=lambda wildcards: settings.as_json(settings.beyond(config, wildcards.case)),
-    threads: 1
+        **step_params("beyond"),
     log:
         "logs/beyond/{case}.log",
     benchmark:
@@ -180,7 +160,7 @@ rule beyond:
         mem_mb=4000,
         runtime=60,
     script:
-        "../scripts/beyond.py"
+        "../scripts/step.py"
 
 
 rule beyond_figure:
@@ -189,17 +169,13 @@ rule beyond_figure:
     output:
         png=report("reports/beyond_{case}.png", caption="../report/beyond.rst", category="5. Beyond the linear range"),
     params:
-        code=step_digest("beyond_figure"),
-    threads: 1
+        **step_params("beyond_figure"),
     log:
         "logs/beyond/{case}_figure.log",
     benchmark:
         "benchmarks/beyond/{case}_figure.tsv"
-    resources:
-        mem_mb=2000,
-        runtime=10,
     script:
-        "../scripts/beyond_figure.py"
+        "../scripts/step.py"
 
 
 rule beyond_summary:
@@ -208,27 +184,20 @@ rule beyond_summary:
     output:
         md="reports/beyond_{case}.md",
     params:
-        code=step_digest("beyond_summary"),
-        settings=lambda wildcards: settings.as_json(settings.beyond_summary(config, wildcards.case)),
-    threads: 1
+        **step_params("beyond_summary"),
     log:
         "logs/beyond/{case}_summary.log",
     benchmark:
         "benchmarks/beyond/{case}_summary.tsv"
-    resources:
-        mem_mb=2000,
-        runtime=10,
     script:
-        "../scripts/beyond_summary.py"
+        "../scripts/step.py"
 
 
 rule scan:
     output:
         "results/scan/{model}.nc",
     params:
-        code=step_digest("scan"),
-        settings=settings.as_json(settings.scan(config)),
-    threads: 1
+        **step_params("scan"),
     log:
         "logs/scan/{model}.log",
     benchmark:
@@ -237,7 +206,7 @@ rule scan:
         mem_mb=4000,
         runtime=30,
     script:
-        "../scripts/scan.py"
+        "../scripts/step.py"
 
 
 rule mechanism:
@@ -245,18 +214,13 @@ rule mechanism:
         contributions="results/mechanism/{model}_contributions.nc",
         sensitivities="results/mechanism/{model}_sensitivities.nc",
     params:
-        code=step_digest("mechanism"),
-        settings=lambda wildcards: settings.as_json(settings.mechanism(config, wildcards.model)),
-    threads: 1
+        **step_params("mechanism"),
     log:
         "logs/mechanism/{model}.log",
     benchmark:
         "benchmarks/mechanism/{model}.tsv"
-    resources:
-        mem_mb=2000,
-        runtime=10,
     script:
-        "../scripts/mechanism.py"
+        "../scripts/step.py"
 
 
 rule scan_figure:
@@ -265,17 +229,13 @@ rule scan_figure:
     output:
         png=report("reports/scan.png", caption="../report/scan.rst", category="6. Where the model self-excites"),
     params:
-        code=step_digest("scan_figure"),
-    threads: 1
+        **step_params("scan_figure"),
     log:
         "logs/summaries/scan_figure.log",
     benchmark:
         "benchmarks/summaries/scan_figure.tsv"
-    resources:
-        mem_mb=2000,
-        runtime=10,
     script:
-        "../scripts/scan_figure.py"
+        "../scripts/step.py"
 
 
 rule nonlinear_summaries:
@@ -287,34 +247,11 @@ rule nonlinear_summaries:
         scan_md="reports/scan.md",
         mechanism_md="reports/mechanism.md",
     params:
-        code=step_digest("nonlinear_summaries"),
-    threads: 1
+        **step_params("nonlinear_summaries"),
     log:
         "logs/summaries/nonlinear.log",
     benchmark:
         "benchmarks/summaries/nonlinear.tsv"
-    resources:
-        mem_mb=2000,
-        runtime=10,
     script:
-        "../scripts/nonlinear_summaries.py"
+        "../scripts/step.py"
 
-
-REPORT_EXTRA_INPUTS.update(
-    {
-        "nonlinear_verification": "reports/verification.md",
-        "verification_figure": "reports/verification.png",
-        "verification_table": "reports/verification.csv",
-        **{
-            key: path
-            for case in BEYOND_CASES
-            for key, path in (
-                (f"beyond_linear_{case}", f"reports/beyond_{case}.md"),
-                (f"beyond_linear_{case}_figure", f"reports/beyond_{case}.png"),
-            )
-        },
-        "mechanism": "reports/mechanism.md",
-        "random_stability_scan": "reports/scan.md",
-        "random_stability_scan_figure": "reports/scan.png",
-    }
-)

@@ -1,11 +1,10 @@
 # What the target `reports` (in the Snakefile) asks for, and the check that runs before any job.
-# The lists use the config-derived names of the included stage files (SWEEPS, VERIFY_MODELS,
-# DAMPING_CASES, ...), read lazily when the DAG is built, so this file can be included before them.
 
 import atexit
 
 from calstudy.data.netcdf import damaged_datasets
 from calstudy.pipeline import worker
+from calstudy.pipeline.layout import study_outputs as layout_study_outputs
 
 # the run's warm worker, launched while the DAG is built and awaited in onstart (below); stopped
 # with the run, and at exit should the run end before onstart (nothing to do)
@@ -36,34 +35,8 @@ def reports_inputs(wildcards) -> dict:
 
 
 def study_outputs(wildcards) -> dict:
-    """Every file of the study the README documents, by kind: the report's inputs and every dataset and recording.
-
-    Snakemake rebuilds a missing file only when a job that must run asks for it; a deleted
-    intermediate (a results/*.nc read by an up-to-date figure) would stay missing. The target asks
-    for all of them, so deleting any one reschedules its job. The lists come from the same
-    config-derived names the rules use (defined in the included .smk files; read lazily at DAG time);
-    tests/pipeline/test_pipeline.py checks that the target covers every non-temporary output of the DAG.
-    """
-    outputs = {key: value for key, value in report_inputs(wildcards).items() if key not in ("code", "errata", "captions")}
-    extra = {
-        "vectors_maps": [f"reports/stability_map_{s}.svg" for s in FIGURES["stability_maps"]],
-        "vectors_root_loci": [f"reports/sweep_{s}.svg" for s in FIGURES["root_loci"]],
-        "verification": [f"results/verification/{m}.nc" for m in VERIFY_MODELS] + ["results/verification.nc"],
-        "trajectories": [f"results/trajectories/{m}" for m in VERIFY_MODELS]
-        + [f"results/trajectories/beyond_{c}" for c in BEYOND_CASES],
-        "beyond": [f"results/beyond/{c}.nc" for c in BEYOND_CASES],
-        "scan": [f"results/scan/{m}.nc" for m in SCAN_MODELS],
-        "mechanism": [f"results/mechanism/{m}_{p}.nc" for m in MECHANISM_MODELS for p in ("contributions", "sensitivities")],
-        "validity": [f"results/validity/{m}.nc" for m in VALIDITY_MODELS],
-        "tuning": [f"results/validity/tuning_{s}.nc" for s in TUNED_SWEEPS],
-        "coincidence": [f"results/coincidence/{m}.nc" for m in COINCIDENCE_MODELS],
-        "damping": [f"results/damping/{c}.nc" for c in DAMPING_CASES],
-        "hypotheses": [f"results/hypotheses/{c}.nc" for c in HYPOTHESES]
-        + ["results/hypotheses.nc", "reports/hypotheses.csv", "reports/hypotheses.svg"],
-    }
-    # prefixed: the report's own keys (e.g. "damping" for reports/damping.md) stay
-    outputs.update({f"study_{key}": value for key, value in extra.items()})
-    return outputs
+    """Every file of the study the README documents, by kind (calstudy.pipeline.layout.study_outputs)."""
+    return layout_study_outputs(STUDY, REPO)
 
 
 # A damaged dataset (cut short by a crash or a full disk) stops the run before any job starts,

@@ -14,9 +14,7 @@ rule valid_search:
     output:
         "results/validity/{model}.nc",
     params:
-        code=step_digest("valid_search"),
-        settings=lambda wildcards: settings.as_json(settings.valid_search(config, wildcards.model)),
-    threads: 1
+        **step_params("valid_search"),
     log:
         "logs/validity/{model}.log",
     benchmark:
@@ -25,25 +23,20 @@ rule valid_search:
         mem_mb=4000,
         runtime=30,
     script:
-        "../scripts/valid_search.py"
+        "../scripts/step.py"
 
 
 rule tuning:
     output:
         "results/validity/tuning_{sweep}.nc",
     params:
-        code=step_digest("tuning"),
-        settings=lambda wildcards: settings.as_json(settings.tuning(config, wildcards.sweep)),
-    threads: 1
+        **step_params("tuning"),
     log:
         "logs/validity/tuning_{sweep}.log",
     benchmark:
         "benchmarks/validity/tuning_{sweep}.tsv"
-    resources:
-        mem_mb=2000,
-        runtime=10,
     script:
-        "../scripts/tuning.py"
+        "../scripts/step.py"
 
 
 rule validity_summary:
@@ -54,22 +47,11 @@ rule validity_summary:
         md="reports/validity.md",
         png=report("reports/validity.png", caption="../report/validity.rst", category="7. Validity"),
     params:
-        code=step_digest("validity_summary"),
-    threads: 1
+        **step_params("validity_summary"),
     log:
         "logs/validity/summary.log",
     benchmark:
         "benchmarks/validity/summary.tsv"
-    resources:
-        mem_mb=2000,
-        runtime=10,
     script:
-        "../scripts/validity_summary.py"
+        "../scripts/step.py"
 
-
-REPORT_EXTRA_INPUTS.update(
-    {
-        "valid_domain_search": "reports/validity.md",
-        "valid_domain_search_figure": "reports/validity.png",
-    }
-)

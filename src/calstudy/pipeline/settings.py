@@ -1,10 +1,14 @@
 """What each step needs from the configuration: the only content a rule carries as ``params``.
 
-One function per configurable step, taking the validated configuration (and the step's
-wildcard) and returning a JSON-able mapping. The workflow passes it to the rule as a JSON
-string (``params: settings=...``), so a change of the configuration reruns exactly the jobs
-whose settings change; ``calstudy run STEP`` calls the same function on the loaded
-configuration. No file paths appear here.
+One function per configurable step, named by the step's declaration (``Step.settings``), taking
+the validated configuration, the step's wildcards by their slot names and, where it asks for
+``plan``, the configuration's :class:`calstudy.pipeline.config.StudyPlan`, and returning a
+JSON-able mapping. The workflow passes it to the rule as a JSON string (``params: settings=...``,
+:func:`calstudy.pipeline.declaration.rule_params`), so a change of the configuration reruns
+exactly the jobs whose settings change; ``calstudy run STEP`` calls the same function on the
+loaded configuration. No file paths appear here. The steps name these functions rather than
+import this module: a step's job runs on the settings' values, not on this code, so its
+source digest does not include it.
 """
 
 from __future__ import annotations
@@ -51,9 +55,11 @@ def grid(config: Config, sweep: str) -> dict[str, Any]:
     return {"entry": resolve_sweep_entry(entry, base, f"sweeps.{sweep}"), "base": base}
 
 
-def nominal(config: Config, models: list[str]) -> dict[str, Any]:
+def nominal(config: Config) -> dict[str, Any]:
     """Base overrides of every model of the nominal tables."""
-    return {"overrides": {m: config["models"].get(m, {}) for m in models}}
+    from calstudy.physics.models import MODELS
+
+    return {"overrides": {m: config["models"].get(m, {}) for m in MODELS}}
 
 
 def figure(config: Config) -> dict[str, Any]:
@@ -61,9 +67,10 @@ def figure(config: Config) -> dict[str, Any]:
     return {"side_panel_above_hz": float(config["figures"]["side_panel_above_hz"])}
 
 
-def verify(config: Config, cases: Mapping[str, Mapping[str, float]]) -> dict[str, Any]:
-    """Verification of one model: its named parameter points (:attr:`StudyPlan.verification_cases`) and run lengths."""
+def verify(config: Config, model: str, plan: Any) -> dict[str, Any]:
+    """Verification of ``model``: its named parameter points (``plan``'s :attr:`StudyPlan.verification_cases`) and run lengths."""
     v = config["verification"]
+    cases = plan.verification_cases[model]
     return {"cases": cases, "periods": v["periods"], "refinements": v["refinements"], "recordings": v["recordings"]}
 
 
@@ -71,7 +78,7 @@ def beyond(config: Config, case: str) -> dict[str, Any]:
     """Case ``case`` of the amplitude study, its model's base overrides, whether to write recordings."""
     entry = config["beyond"]["cases"][case]
     return {
-        "case": entry,
+        "entry": entry,
         "base": config["models"].get(entry["model"], {}),
         "recordings": config["verification"]["recordings"],
     }
@@ -187,11 +194,10 @@ def _hypothesis_axis(config: Config, key: str, figure: str) -> dict[str, Any]:
     return {"sweep": name, **spec.axes[0].to_dict()}
 
 
-def hypotheses(config: Config, combination: str) -> dict[str, Any]:
-    """One combination of the hypothesis table: its model and point, the two sweep axes (S2, S3), the criteria."""
+def hypotheses(config: Config) -> dict[str, Any]:
+    """What each combination of the hypothesis table is judged at: model and point, the sweep axes (S2, S3), the criteria."""
     h = config["hypotheses"]
     return {
-        "combination": combination,
         "model": h["model"],
         "overrides": {**config["models"].get(h["model"], {}), **h["parameters"]},
         "damping_axis": _hypothesis_axis(config, "damping_sweep", "figure7"),

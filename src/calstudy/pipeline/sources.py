@@ -2,8 +2,11 @@
 
 Found statically with :mod:`ast` (every ``import``/``from`` statement, those inside functions
 included, so a lazy import is counted) and resolved against the package that is actually
-imported (``calstudy.__file__``), wherever it is installed. The workflow adds these files to
-each rule's inputs: an edit of a module reruns exactly the jobs whose step imports it.
+imported (``calstudy.__file__``), wherever it is installed. The workflow puts a digest of these
+files' contents into each rule's params (:func:`step_digest`, the ``code`` param that
+:func:`calstudy.pipeline.declaration.rule_params` sets): an edit of a module reruns exactly the
+jobs whose step imports it, while a touched but unchanged file or a moved clone reruns none. The
+files are not the rules' inputs (see :func:`source_digest` for why).
 
 >>> files = module_sources("calstudy.pipeline.sources")
 >>> [p.name for p in files]

@@ -5,8 +5,8 @@ matplotlib and loads the compiled nip-force kernels (about a second) before it d
 which is often shorter than that; a run of the default study has about 150 such jobs. So the
 workflow starts one **server** per run (:func:`launch` while the DAG is built, :func:`ready` in
 ``onstart``), a process that imports
-every calstudy module and loads the kernels once, and every script in ``workflow/scripts``
-begins with ``delegate(snakemake, __file__)``. :func:`delegate` hands the job to the server,
+every calstudy module and loads the kernels once, and the workflow's one script
+(``workflow/scripts/step.py``) begins with ``delegate(snakemake, __file__)``. :func:`delegate` hands the job to the server,
 which forks; the fork takes the job's working directory, environment, standard streams (passed
 as file descriptors) and ``snakemake`` object, runs the script's own code, and returns its exit
 status, which becomes the job's. The job's process waits for it, so Snakemake sees the job as
@@ -75,7 +75,7 @@ def _recv_exactly(conn: socket.socket, n: int) -> bytes:
 def delegate(sm: Any, script: str) -> None:
     """Run this job's script in the run's warm server and exit with its status; return if there is none.
 
-    Called first thing by each script in ``workflow/scripts`` (``sm`` is Snakemake's
+    Called first thing by ``workflow/scripts/step.py`` (``sm`` is Snakemake's
     ``snakemake`` object, ``script`` the script's ``__file__``). Returning means: run the
     script here, as without a server.
     """

@@ -14,7 +14,6 @@ Four panels from the per-case datasets (kind ``damping``):
 from __future__ import annotations
 
 from collections.abc import Sequence
-from pathlib import Path
 
 import numpy as np
 import xarray as xr
@@ -91,8 +90,8 @@ def _two(ax, two: Sequence[xr.Dataset]) -> None:
         ax.legend(fontsize="x-small")
 
 
-def damping_figure(datasets: Sequence[xr.Dataset], png: str | Path | None = None) -> Figure:
-    """The four panels (module docstring); written to ``png`` if given."""
+def damping_figure(datasets: Sequence[xr.Dataset]) -> Figure:
+    """The four panels (module docstring)."""
     fig = style.new_figure((11.0, 8.0))
     axes = fig.subplots(2, 2)
     ziegler = [ds for ds in datasets if "critical_load" in ds]
@@ -105,6 +104,4 @@ def damping_figure(datasets: Sequence[xr.Dataset], png: str | Path | None = None
         _widths(axes[1, 0], single)
     if two:
         _two(axes[1, 1], two)
-    if png is not None:
-        fig.savefig(png, dpi=120)
     return fig

@@ -1,42 +1,43 @@
-"""One module per workflow step, each with one entry function ``run`` taking explicit inputs, outputs and settings.
+"""One module per workflow step: an entry function ``run`` and its declaration ``STEP`` beside it.
 
-Snakemake's scripts (``workflow/scripts/<step>.py``) and ``calstudy run STEP`` call the same
-function. A step module imports only what its step runs: the workflow makes the sources of
-that import closure a digest in the rule's params (:func:`calstudy.pipeline.sources.step_digest`).
+The declaration (:class:`calstudy.pipeline.declaration.Step`) is the only place a step's inputs,
+outputs, wildcards, params and settings are named: the rules run every step through one script
+(``workflow/scripts/step.py``), ``calstudy run STEP`` builds its arguments from it, and every
+output's ``history`` is the command it makes. A step module imports its heavy dependencies inside
+``run`` (the workflow reads all declarations while it builds the DAG); the workflow makes the
+sources of its import closure a digest in the rule's params
+(:func:`calstudy.pipeline.sources.step_digest`).
 
-This ``__init__`` imports nothing.
+A step's name is its module's name. Adding one: ``docs/pipeline.md`` ("Adding a step").
 """
 
-#: The steps, in workflow order (module names under this package).
-STEPS = (
-    "grid",
-    "linear_chunk",
-    "linear",
-    "nominal",
-    "figure",
-    "verify",
-    "verification_table",
-    "verification_figure",
-    "verification_summary",
-    "beyond",
-    "beyond_figure",
-    "beyond_summary",
-    "scan",
-    "mechanism",
-    "scan_figure",
-    "nonlinear_summaries",
-    "coincidence",
-    "coincidence_figure",
-    "coincidence_summary",
-    "valid_search",
-    "tuning",
-    "validity_summary",
-    "damping",
-    "damping_figure",
-    "damping_summary",
-    "hypotheses",
-    "hypotheses_merge",
-    "hypotheses_figure",
-    "hypotheses_summary",
-    "report",
-)
+from __future__ import annotations
+
+import importlib
+import pkgutil
+from functools import cache
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from calstudy.pipeline.declaration import Step
+
+__all__ = ["declared", "step_names"]
+
+
+def step_names() -> list[str]:
+    """The steps' names (the modules of this package), sorted."""
+    return sorted(m.name for m in pkgutil.iter_modules(__path__) if not m.name.startswith("_"))
+
+
+@cache
+def declared(name: str) -> Step:
+    """The declaration of step ``name`` (``calstudy.pipeline.steps.<name>.STEP``; the module's full name works too)."""
+    name = name.removeprefix(f"{__name__}.")
+    if name not in step_names():
+        raise KeyError(f"step = {name!r} is not a step: one of {', '.join(step_names())}")
+    module = importlib.import_module(f"{__name__}.{name}")
+    step = module.STEP
+    if step.name != name:
+        raise ValueError(f"{module.__name__}.STEP is named {step.name!r}: a step's name is its module's")
+    object.__setattr__(step, "module", module.__name__)
+    return step

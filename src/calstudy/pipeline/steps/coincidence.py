@@ -3,16 +3,22 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
+from typing import Any
 
-import numpy as np
-
-from calstudy.data.netcdf import write_dataset
-from calstudy.physics.models import get_model
+from calstudy.pipeline.declaration import Step, output, wildcard
 from calstudy.pipeline.provenance import Provenance
-from calstudy.studies.coincidence import coincidence_dataset
+
+STEP = Step(
+    "coincidence",
+    "coincident frequencies, Jordan block, secular growth of one model",
+    (wildcard("model", "a key of coincidence.models"), output("output", "the coincidence dataset", key=0)),
+    settings="coincidence",
+)
 
 
-def _logspace(spec: Mapping[str, float]) -> np.ndarray:
+def _logspace(spec: Mapping[str, float]) -> Any:
+    import numpy as np
+
     low, high, count = float(spec["low"]), float(spec["high"]), int(spec["count"])
     if not 0 < low < high:
         raise ValueError(f"low = {low!r}, high = {high!r} are not allowed: need 0 < low < high")
@@ -31,6 +37,10 @@ def run(
     provenance: Provenance,
 ) -> None:
     """Write ``results/coincidence/<model>.nc`` (dataset kind ``coincidence``) for ``model``'s ``cases``."""
+    from calstudy.physics.models import get_model
+    from calstudy.pipeline.outputs import write_dataset
+    from calstudy.studies.coincidence import coincidence_dataset
+
     ds = coincidence_dataset(
         get_model(model),
         cases,
@@ -39,5 +49,5 @@ def run(
         amplitude_ratio=amplitude_ratio,
         periods=periods,
     )
-    write_dataset(ds, output, config_hash=provenance.config_sha256, history=provenance.history())
+    write_dataset(ds, output, provenance)
     print(f"{output}: {', '.join(cases)}")

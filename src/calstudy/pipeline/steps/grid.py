@@ -6,14 +6,19 @@ bad point stops the job with its config key, value and what is allowed.
 
 from __future__ import annotations
 
-import json
 from collections.abc import Mapping
 from typing import Any
 
-from calstudy.data.netcdf import write_dataset
-from calstudy.physics.parameters import ParameterError
+from calstudy.pipeline.declaration import Step, output, wildcard
 from calstudy.pipeline.provenance import Provenance
-from calstudy.studies.sweep import grid_dataset, sweep_spec_from_config
+
+STEP = Step(
+    "grid",
+    "the parameter grid of one sweep",
+    (wildcard("sweep", "name of the sweep (config sweeps:)"), output("output", "the grid dataset", key=0)),
+    settings="grid",
+    settings_as="settings",
+)
 
 
 def run(*, sweep: str, settings: Mapping[str, Any], output: str, provenance: Provenance) -> None:
@@ -30,6 +35,12 @@ def run(*, sweep: str, settings: Mapping[str, Any], output: str, provenance: Pro
     provenance
         Written into the dataset's attributes.
     """
+    import json
+
+    from calstudy.physics.parameters import ParameterError
+    from calstudy.pipeline.outputs import write_dataset
+    from calstudy.studies.sweep import grid_dataset, sweep_spec_from_config
+
     entry, base = settings["entry"], settings["base"]
     spec = sweep_spec_from_config(sweep, entry, base=base, check_points=False)
     try:
@@ -38,5 +49,5 @@ def run(*, sweep: str, settings: Mapping[str, Any], output: str, provenance: Pro
         sweep_spec_from_config(sweep, entry, base=base)  # raises the error with its config location
         raise
     ds.attrs["sweep_config"] = json.dumps({"entry": entry, "base": base}, sort_keys=True)
-    write_dataset(ds, output, config_hash=provenance.config_sha256, history=provenance.history())
+    write_dataset(ds, output, provenance)
     print(f"{output}: sweep {sweep!r}, model {spec.model}, grid {spec.shape}")

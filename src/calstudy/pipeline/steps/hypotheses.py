@@ -5,10 +5,18 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-from calstudy.data.netcdf import write_dataset
-from calstudy.data.schema import Axis
+from calstudy.pipeline.declaration import Step, output, wildcard
 from calstudy.pipeline.provenance import Provenance
-from calstudy.studies.hypotheses import Criteria, hypothesis_dataset
+
+STEP = Step(
+    "hypotheses",
+    "one combination of variants through the paper's three signatures",
+    (
+        wildcard("combination", "faithful, a variant, or variants joined by + (registry order)"),
+        output("output", "the combination's dataset", key=0),
+    ),
+    settings="hypotheses",
+)
 
 
 def run(
@@ -23,6 +31,10 @@ def run(
     provenance: Provenance,
 ) -> None:
     """Evaluate ``combination`` (settings of :func:`calstudy.pipeline.settings.hypotheses`) and write ``output``."""
+    from calstudy.data.schema import Axis
+    from calstudy.pipeline.outputs import write_dataset
+    from calstudy.studies.hypotheses import Criteria, hypothesis_dataset
+
     ds = hypothesis_dataset(
         combination,
         model=model,
@@ -35,7 +47,7 @@ def run(
             trend=criteria["trend"],
         ),
     )
-    write_dataset(ds, output, config_hash=provenance.config_sha256, history=provenance.history())
+    write_dataset(ds, output, provenance)
     flags = "".join(str(int(ds[k].values[0])) for k in ("s1", "s2", "s3"))
     problem = str(ds["problem"].values[0])
     print(f"{output}: {combination}: " + (f"cannot be made: {problem}" if problem else f"S1 S2 S3 = {flags}"))

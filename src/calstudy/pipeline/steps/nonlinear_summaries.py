@@ -4,16 +4,37 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-from calstudy.data.netcdf import read_dataset
-from calstudy.pipeline.provenance import atomic_write
-from calstudy.text.summaries import mechanism_summary, scan_summary
+from calstudy.pipeline.declaration import Step, input_, output
+from calstudy.pipeline.provenance import Provenance
+
+STEP = Step(
+    "nonlinear_summaries",
+    "the texts of the scans and the mechanism",
+    (
+        input_("scans", "the scan datasets", many=True),
+        input_("contributions", "the coupling-contribution datasets", many=True),
+        input_("sensitivities", "the elasticity datasets (in the order of the contributions)", many=True),
+        output("scan_md", "the scan text"),
+        output("mechanism_md", "the mechanism text"),
+    ),
+)
 
 
 def run(
-    *, scans: Sequence[str], contributions: Sequence[str], sensitivities: Sequence[str], scan_md: str, mechanism_md: str
+    *,
+    scans: Sequence[str],
+    contributions: Sequence[str],
+    sensitivities: Sequence[str],
+    scan_md: str,
+    mechanism_md: str,
+    provenance: Provenance,
 ) -> None:
     """Write the scan summary ``scan_md`` and the mechanism summary ``mechanism_md``."""
-    atomic_write(scan_md, scan_summary([read_dataset(p) for p in scans]))
+    from calstudy.data.netcdf import read_dataset
+    from calstudy.pipeline.outputs import write_summary
+    from calstudy.text.summaries import mechanism_summary, scan_summary
+
+    write_summary(scan_md, scan_summary([read_dataset(p) for p in scans]), provenance)
     parts = [mechanism_summary(read_dataset(c), read_dataset(s)) for c, s in zip(contributions, sensitivities, strict=True)]
-    atomic_write(mechanism_md, "\n\n".join(parts))
+    write_summary(mechanism_md, "\n\n".join(parts), provenance)
     print(f"{scan_md}, {mechanism_md}")

@@ -5,9 +5,15 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-from calstudy.data.netcdf import write_dataset
+from calstudy.pipeline.declaration import Step, output, wildcard
 from calstudy.pipeline.provenance import Provenance
-from calstudy.studies.valid_search import valid_search
+
+STEP = Step(
+    "valid_search",
+    "search a model's box for an instability inside its valid domain",
+    (wildcard("model", "a key of validity.search.boxes"), output("output", "the search dataset", key=0)),
+    settings="valid_search",
+)
 
 
 def run(
@@ -24,6 +30,9 @@ def run(
     provenance: Provenance,
 ) -> None:
     """Search ``model`` (settings of :func:`calstudy.pipeline.settings.valid_search`) and write ``output``."""
+    from calstudy.pipeline.outputs import write_dataset
+    from calstudy.studies.valid_search import valid_search
+
     ds = valid_search(
         model,
         box,
@@ -34,7 +43,7 @@ def run(
         refine_samples=refine_samples,
         refine_shrink=refine_shrink,
     )
-    write_dataset(ds, output, config_hash=provenance.config_sha256, history=provenance.history())
+    write_dataset(ds, output, provenance)
     print(
         f"{output}: {ds.attrs['sample_count']} samples, {ds.attrs['valid_count']} valid, "
         f"{ds.attrs['unstable_valid_count']} valid and unstable; "

@@ -1,101 +1,46 @@
 """Step ``verify`` — nonlinear verification of one model: ``results/verification/<model>.nc`` and trajectories.
 
-Every oscillating mode of every case (nominal, sweep ends, config cases) is simulated three times
-(reference, half amplitude, half step) with the full nonlinear nip forces; the table compares the
-extracted frequencies and growth rates with the linear eigenvalues
-(:mod:`calstudy.studies.verification`). Each simulation is also written as a NetCDF trajectory
-and, if asked, a Rerun recording under ``results/trajectories/<model>/``.
-
-:func:`run` does all of it in one process (``calstudy run verify``). The workflow splits the same
-work into jobs that give the same files (``workflow/rules/simulate.smk``):
-
-* :func:`run_batch` — batch ``i`` of :func:`batch_count`: the runs of a contiguous share of the
-  cases, their rows (a partial table) and trajectories;
-* :func:`run_refinement` — one refinement round's runs of one slot (:data:`SLOTS`: the reference and
-  half-amplitude runs, or the half-step runs, each over the whole run length) of every row that
-  the rows so far send to refinement (:func:`calstudy.studies.verification.refinement_request`
-  needs every batch's rows: the factor follows the worst row of the model); nothing to do, an
-  empty folder;
-* :func:`merge` — the rows of the batches with every round's refined rows in their place, the
-  table and the trajectory folder (hard links of the parts' files, the refined runs' files
-  replacing the first ones).
-
-Every job builds the same plan (:func:`calstudy.studies.verification.plan_verification`: the cases'
-eigenanalyses and the common run length), and the runs of a batch do not interact, so the split
-changes no number.
+Stand-alone (``calstudy run verify``) the whole verification runs in one process; in the
+workflow the rule merges the batch and refinement jobs (steps ``verification_batch`` and
+``verification_refine``) into the same files. The job split and its proof are in
+:mod:`calstudy.pipeline.verification_jobs`, the batch size and the refinement slots in
+:mod:`calstudy.pipeline.verification_batches`.
 """
 
 from __future__ import annotations
 
-import math
-import os
-import shutil
-import time
 from collections.abc import Mapping, Sequence
-from pathlib import Path
 from typing import Any
 
-import xarray as xr
-
-from calstudy.data.netcdf import read_dataset, write_dataset
-from calstudy.physics.models import get_model
+from calstudy.pipeline.declaration import Step, input_, output, wildcard
 from calstudy.pipeline.provenance import Provenance
-from calstudy.studies.verification import (
-    VerificationPlan,
-    plan_verification,
-    refinement_plan,
-    refinement_request,
-    replace_rows,
-    run_id,
-    simulate_runs,
-    table_records,
-    verification_rows,
-    verification_table,
-    verify,
+from calstudy.pipeline.verification_batches import SLOTS
+
+__all__ = ["STEP", "run", "whole_verification"]
+
+def whole_verification(values: Mapping[str, Any]) -> tuple[Step, dict[str, Any]]:
+    """The stand-alone command that writes a model's whole table and trajectory folder (the parts' history)."""
+    model = values["model"]
+    return STEP, {
+        "model": model,
+        "output": f"results/verification/{model}.nc",
+        "trajectories": f"results/trajectories/{model}",
+    }
+
+
+STEP = Step(
+    "verify",
+    "nonlinear verification of one model",
+    (
+        wildcard("model", "the model"),
+        input_("tables", "the batches' tables (the workflow's batch jobs)", many=True, in_command=False),
+        input_("parts", "the batches' trajectory folders", many=True, in_command=False),
+        input_("rounds", "the refinement rounds' slot folders, round by round", many=True, in_command=False),
+        output("output", "the verification table", key="table"),
+        output("trajectories", "the trajectory folder"),
+    ),
+    settings="verify",
 )
-
-__all__ = ["BATCH_CASES", "SLOTS", "batch_cases", "batch_count", "merge", "run", "run_batch", "run_refinement"]
-
-#: Cases per verification batch job (at most): a batch of a few cases keeps the per-call cost of the
-#: right-hand side low and leaves jobs for both cores.
-BATCH_CASES = 5
-#: The refinement jobs of a round: which runs of each refined row each one integrates. The two
-#: take the same number of steps (the half-step run covers half the time), so they take about as long.
-SLOTS: tuple[tuple[str, ...], ...] = (("reference", "half-amplitude"), ("half-step",))
-
-
-def batch_count(cases: Sequence[str] | Mapping[str, Any]) -> int:
-    """Verification batch jobs of a model with ``cases``: one per :data:`BATCH_CASES` cases (at least one)."""
-    return max(1, math.ceil(len(cases) / BATCH_CASES))
-
-
-def batch_cases(cases: Sequence[str] | Mapping[str, Any], index: int, count: int) -> list[str]:
-    """The cases of batch ``index`` of ``count``: contiguous, sizes differing by at most one.
-
-    >>> batch_cases(["a", "b", "c", "d", "e"], 0, 2), batch_cases(["a", "b", "c", "d", "e"], 1, 2)
-    (['a', 'b', 'c'], ['d', 'e'])
-    """
-    names = list(cases)
-    if not 0 <= index < count:
-        raise ValueError(f"index = {index} is not allowed: batch index must be in 0..{count - 1}")
-    size, extra = divmod(len(names), count)
-    start = index * size + min(index, extra)
-    return names[start : start + size + (index < extra)]
-
-
-def _plan(model: str, cases: Mapping[str, Mapping[str, float]], periods: int) -> VerificationPlan:
-    return plan_verification(get_model(model), {k: dict(v) for k, v in cases.items()}, periods=periods)
-
-
-def _write_trajectories(trajectories: Sequence[xr.Dataset], out_dir: Path, recordings: bool, provenance: Provenance) -> None:
-    out_dir.mkdir(parents=True, exist_ok=True)
-    if recordings and trajectories:  # rerun is imported only by a job that writes recordings
-        from calstudy.presentation.recording import write_recording
-    for ds in trajectories:
-        name = ds.attrs["run_id"]
-        write_dataset(ds, out_dir / f"{name}.nc", config_hash=provenance.config_sha256, history=provenance.history())
-        if recordings:
-            write_recording(ds, out_dir / f"{name}.rrd")
 
 
 def run(
@@ -105,166 +50,21 @@ def run(
     periods: int,
     refinements: int,
     recordings: bool,
-    output: str,
-    trajectories: str,
-    provenance: Provenance,
-) -> None:
-    """Verify ``model`` at ``cases`` and write the table ``output``, the trajectories and the recordings."""
-    result = verify(get_model(model), {k: dict(v) for k, v in cases.items()}, periods=periods, refinements=refinements)
-    out_dir = Path(trajectories)
-    _write_trajectories(result.trajectories, out_dir, recordings, provenance)
-    table = result.table
-    table.attrs["trajectories"] = str(out_dir)
-    write_dataset(table, output, config_hash=provenance.config_sha256, history=provenance.history())
-    _report(output, table, len(result.trajectories), result.wall_time)
-
-
-def _report(output: str, table: xr.Dataset, runs: int, wall: float) -> None:
-    passed = int(table["growth_rate_pass"].sum()), int(table["frequency_pass"].sum())
-    print(
-        f"{output}: {table.sizes['row']} rows, growth rate pass {passed[0]}, frequency pass {passed[1]}, "
-        f"{runs} trajectories in {wall:.1f} s"
-    )
-
-
-def run_batch(
-    *,
-    model: str,
-    cases: Mapping[str, Mapping[str, float]],
-    periods: int,
-    refinements: int,
-    recordings: bool,
-    index: int,
-    count: int,
-    output: str,
-    trajectories: str,
-    provenance: Provenance,
-) -> None:
-    """Batch ``index`` of ``count``: simulate its cases' runs, write their trajectories and their rows (``output``)."""
-    del refinements  # the refinement jobs read it
-    started = time.perf_counter()
-    plan = _plan(model, cases, periods)
-    names = batch_cases(cases, index, count)
-    simulated = simulate_runs(plan, plan.case_runs(names))
-    rows, _ = verification_rows(plan, simulated)
-    _write_trajectories(simulated, Path(trajectories), recordings, provenance)
-    wall = time.perf_counter() - started
-    table = verification_table(plan, rows, wall)
-    write_dataset(table, output, config_hash=provenance.config_sha256, history=provenance.history())
-    print(f"{output}: batch {index + 1}/{count} ({', '.join(names)}), {table.sizes['row']} rows, {len(simulated)} runs")
-
-
-def _rounds(
-    plan: VerificationPlan, tables: Sequence[str], rounds: Sequence[Sequence[str]]
-) -> tuple[list[dict[str, Any]], int, list[tuple[int, dict[str, list[int]]]]]:
-    """The rows after the batches and the refinement rounds done (their folders, by round), the periods, each round's request."""
-    rows = [rec for path in tables for rec in table_records(read_dataset(path))]
-    periods = plan.periods
-    requests = []
-    for folders in rounds:
-        periods, wanted = refinement_request(rows, periods)
-        requests.append((periods, wanted))
-        if not wanted:
-            break
-        for case, modes in wanted.items():
-            again = refinement_plan(plan, case, modes, periods)
-            found = {}
-            for run in again.runs:
-                name = f"{run_id(plan.model, run)}.nc"
-                paths = [Path(folder) / name for folder in folders if (Path(folder) / name).exists()]
-                if not paths:
-                    raise FileNotFoundError(f"refinement trajectory {name} is in none of {', '.join(map(str, folders))}")
-                found[name] = read_dataset(paths[0])
-            new_rows, _ = verification_rows(again, list(found.values()))
-            rows = replace_rows(rows, new_rows)
-    return rows, periods, requests
-
-
-def run_refinement(
-    *,
-    model: str,
-    cases: Mapping[str, Mapping[str, float]],
-    periods: int,
-    refinements: int,
-    recordings: bool,
-    round_index: int,
-    slot: int,
-    tables: Sequence[str],
-    earlier: Sequence[Sequence[str]],
-    trajectories: str,
-    provenance: Provenance,
-) -> None:
-    """Refinement round ``round_index`` (1-based), slot ``slot``: simulate its runs of the rows still short.
-
-    ``tables`` are the batches' partial tables, ``earlier`` the folders of the rounds before
-    (one list of slot folders per round). Writes the runs' trajectories into ``trajectories``
-    (an empty folder if no row needs this round).
-    """
-    if not 1 <= round_index <= refinements:
-        raise ValueError(f"round_index = {round_index} is not allowed: must be in 1..{refinements} (verification.refinements)")
-    if not 0 <= slot < len(SLOTS):
-        raise ValueError(f"slot = {slot} is not allowed: must be in 0..{len(SLOTS) - 1}")
-    out_dir = Path(trajectories)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    # the first round needs the batches' rows only: no plan (eigenanalyses) when nothing is short
-    first = [rec for path in tables for rec in table_records(read_dataset(path))]
-    if not refinement_request(first, periods)[1]:
-        print(f"{trajectories}: round {round_index}: every row meets its uncertainty target")
-        return
-    plan = _plan(model, cases, periods)
-    rows, done_periods, requests = _rounds(plan, tables, earlier)
-    if requests and not requests[-1][1]:
-        print(f"{trajectories}: round {round_index}: nothing left to refine")
-        return
-    new_periods, wanted = refinement_request(rows, done_periods)
-    if not wanted:
-        print(f"{trajectories}: round {round_index}: every row meets its uncertainty target")
-        return
-    for case, modes in wanted.items():
-        again = refinement_plan(plan, case, modes, new_periods)
-        simulated = simulate_runs(again, again.case_runs([case], SLOTS[slot]))
-        _write_trajectories(simulated, out_dir, recordings, provenance)
-    print(f"{trajectories}: round {round_index} slot {slot}: {dict(wanted)} over {new_periods} periods")
-
-
-def _link(src: Path, dest: Path) -> None:
-    if dest.exists():
-        dest.unlink()
-    try:
-        os.link(src, dest)
-    except OSError:  # another file system: copy
-        shutil.copy2(src, dest)
-
-
-def merge(
-    *,
-    model: str,
-    cases: Mapping[str, Mapping[str, float]],
-    periods: int,
-    refinements: int,
-    recordings: bool,
     tables: Sequence[str],
     parts: Sequence[str],
-    rounds: Sequence[Sequence[str]],
+    rounds: Sequence[str],
     output: str,
     trajectories: str,
     provenance: Provenance,
 ) -> None:
-    """The table ``output`` and trajectory folder from the batches (``tables``, ``parts``) and the refinement ``rounds``."""
-    del recordings
-    started = time.perf_counter()
-    if len(rounds) != refinements:
-        raise ValueError(f"rounds: {len(rounds)} given, verification.refinements = {refinements} needs one list per round")
-    plan = _plan(model, cases, periods)
-    rows, _, _ = _rounds(plan, tables, rounds)
-    out_dir = Path(trajectories)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    for folder in [*parts, *(f for folders in rounds for f in folders)]:  # later rounds replace earlier files
-        for src in sorted(Path(folder).iterdir()):
-            _link(src, out_dir / src.name)
-    count = len(list(out_dir.glob("*.nc")))
-    wall = time.perf_counter() - started + sum(float(read_dataset(t).attrs.get("wall_time_s", 0.0)) for t in tables)
-    table = verification_table(plan, rows, wall)
-    table.attrs["trajectories"] = str(out_dir)
-    write_dataset(table, output, config_hash=provenance.config_sha256, history=provenance.history())
-    _report(output, table, count, wall)
+    """Verify ``model`` at ``cases``: in one piece without ``tables``, else merge the batches and ``rounds``."""
+    from calstudy.pipeline import verification_jobs as jobs
+
+    settings = dict(model=model, cases=cases, periods=periods, refinements=refinements, recordings=recordings)
+    if not tables:  # stand-alone, or a model of one batch: the whole verification (refinement included) here
+        jobs.verify_whole(**settings, output=output, trajectories=trajectories, provenance=provenance)
+        return
+    by_round = [list(rounds[i : i + len(SLOTS)]) for i in range(0, len(rounds), len(SLOTS))]
+    jobs.merge(
+        **settings, tables=tables, parts=parts, rounds=by_round, output=output, trajectories=trajectories, provenance=provenance
+    )

@@ -1,7 +1,8 @@
 """The worked example of ``docs/pipeline.md`` ("Adding a step") is a test: one module and one rule make a step.
 
-The two code blocks of the section are written into a copy of the repository as the files they
-name; the new rule runs under Snakemake, the new step has its ``calstudy run`` command, and the
+The two code blocks of the section are written into the finished ci study (a copy of the
+repository) as the files they name; the new rule runs under Snakemake (alone: the nominal
+datasets it reads are there), the new step has its ``calstudy run`` command, and the
 command its output names reproduces the output byte for byte.
 """
 
@@ -11,10 +12,11 @@ import re
 import shlex
 import subprocess
 import sys
+from collections.abc import Iterator
 
 import pytest
 
-from tests.repository import REPO, Study, copy_repository
+from tests.repository import REPO, Study
 
 DOC = REPO / "docs" / "pipeline.md"
 
@@ -39,16 +41,29 @@ def test_the_section_names_one_module_and_one_rule():
     assert len(rule.strip().splitlines()) <= 14, "a rule of a few lines"
 
 
+@pytest.fixture
+def example_study(ci_study: Study) -> Iterator[Study]:
+    """The finished ci study with the example's two files added (and removed again, with what they made)."""
+    added = [ci_study.root / name for name in _example()]
+    made = [ci_study.root / "reports" / "nominal_summary.md", ci_study.root / "logs" / "nominal" / "summary.log"]
+    try:
+        for path, content in zip(added, _example().values(), strict=True):
+            path.write_text(content)
+        yield ci_study
+    finally:
+        for path in [*added, *made]:
+            path.unlink(missing_ok=True)
+
+
 @pytest.mark.slow
-def test_the_worked_example_adds_a_step(tmp_path):
-    study = Study(copy_repository(tmp_path / "calstudy"))
-    for name, content in _example().items():
-        (study.root / name).write_text(content)
+def test_the_worked_example_adds_a_step(example_study):
+    study = example_study
     proc = study.snakemake("-j2", "reports/nominal_summary.md", "--configfile", "config/ci.yaml")
     assert proc.returncode == 0, proc.stderr[-3000:]
+    assert "rule nominal_summary:" in proc.stdout + proc.stderr and "rule nominal:" not in proc.stdout + proc.stderr
     md = study.root / "reports" / "nominal_summary.md"
     text = md.read_text()
-    assert text.count("\n| ") == 5 and "| two-roller |" in text  # the header and one row per model
+    assert sum(line.startswith("|") for line in text.splitlines()) == 6 and "| two-roller |" in text  # header, rule, 4 rows
     command = re.search(r"Regenerate: `([^`]*)`\s*$", text).group(1)
     assert command.startswith("calstudy run nominal_summary --datasets results/nominal/")
     help_ = subprocess.run(

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import ast
 import contextlib
+import functools
 import inspect
 import io
 import re
@@ -191,8 +192,9 @@ def test_the_write_check_finds_a_direct_write():
 # -- the history of every output reproduces it -----------------------------------------------------
 
 
+@functools.cache
 def _commands(root: Path) -> dict[str, list[Path]]:
-    """Each stand-alone command found in the study's outputs -> the files that name it."""
+    """Each stand-alone command found in the study's outputs -> the files that name it (read once per worker)."""
     out: dict[str, list[Path]] = {}
     for path in sorted([*(root / "results").rglob("*"), *(root / "reports").rglob("*")]):
         if path.is_file() and path.suffix in (".nc", ".md", ".png", ".svg", ".html"):

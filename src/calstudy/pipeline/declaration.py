@@ -21,7 +21,7 @@ stand-alone run.
 Step modules import their heavy dependencies inside ``run``: the workflow reads every
 declaration while it builds the DAG, and ``calstudy run --help`` lists them all.
 
->>> step = Step("example", "an example", (wildcard("sweep", "the sweep"), output("output", "the dataset")))
+>>> step = Step("example", "an example", (wildcard("sweep", "the sweep"), output("output", "the dataset")), settings="grid")
 >>> command(step, {"sweep": "damping", "output": "results/x.nc"}, configfiles=["config/config.yaml"])
 'calstudy run example --configfile config/config.yaml --sweep damping --output results/x.nc'
 """

@@ -133,9 +133,10 @@ def output_command(path: str | os.PathLike[str]) -> str | None:
     """The command that reproduces the output ``path``, read from the output itself (None if it names none)."""
     p = Path(path)
     if p.suffix == ".nc":
-        from calstudy.data.netcdf import read_dataset
+        import netCDF4
 
-        history = str(read_dataset(p).attrs.get("history", ""))
+        with netCDF4.Dataset(p) as nc:  # the one attribute, not the data
+            history = str(getattr(nc, "history", ""))
         at = history.find("calstudy run ")
         return history[at:] if at >= 0 else None
     data = p.read_bytes()

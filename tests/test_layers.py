@@ -261,3 +261,59 @@ def test_the_mirror_check_finds_a_folder_that_is_no_layer(tmp_path):
     for name in ("physics", "helpers", "__pycache__"):
         (tmp_path / name).mkdir()
     assert set(_test_folders(tmp_path)) - {*LAYERS, "pipeline"} == {"helpers"}
+
+
+#: The size rule (issue 17): no module above MAX_LINES lines, and none above ONE_IDEA_LINES unless it is one idea,
+#: said in a paragraph of its module docstring that starts "One idea:".
+MAX_LINES = 800
+ONE_IDEA_LINES = 500
+
+
+def _says_its_one_idea(source: str) -> bool:
+    """Whether the module docstring of ``source`` has a paragraph (blank-line separated) starting ``One idea:``."""
+    doc = ast.get_docstring(ast.parse(source)) or ""
+    return any(paragraph.strip().startswith("One idea:") for paragraph in doc.split("\n\n"))
+
+
+def _size_problems(sources: Mapping[str, Path]) -> list[str]:
+    """The modules of ``sources`` (name -> file) that break the size rule, each with its line count and why."""
+    found = []
+    for module, path in sorted(sources.items()):
+        text = path.read_text()
+        lines = len(text.splitlines())
+        if lines > MAX_LINES:
+            found.append(f"{module}: {lines} lines, more than {MAX_LINES}")
+        elif lines > ONE_IDEA_LINES and not _says_its_one_idea(text):
+            found.append(f"{module}: {lines} lines and no docstring paragraph starting 'One idea:'")
+    return found
+
+
+def test_no_module_is_too_long_and_every_long_one_says_its_one_idea():
+    problems = _size_problems(_package_sources())
+    assert not problems, "split these along their seams, or say which one idea each is:\n" + "\n".join(problems)
+
+
+def test_the_size_check_finds_a_planted_long_module(tmp_path):
+    """The checker itself: too long, long without its idea, and an idea named only mid-paragraph fail; the rest pass."""
+    filler = "x = 1\n"
+
+    def module(doc: str, lines: int) -> str:
+        head = f'"""{doc}"""\n'
+        return head + filler * (lines - len(head.splitlines()))
+
+    sources = _planted(
+        tmp_path,
+        {
+            "calstudy/physics/huge.py": module("Huge.\n\nOne idea: everything.\n", MAX_LINES + 1),
+            "calstudy/physics/long.py": module("Long, with no word on its idea.\n", ONE_IDEA_LINES + 1),
+            "calstudy/physics/hidden.py": module("Long.\n\nIt is, says this line, One idea: hidden.\n", ONE_IDEA_LINES + 1),
+            "calstudy/physics/said.py": module("Long.\n\nOne idea: the table, so longer.\n\nMore.\n", MAX_LINES),
+            "calstudy/physics/short.py": module("Short, nothing said.\n", ONE_IDEA_LINES),
+        },
+    )
+    assert len((tmp_path / "calstudy/physics/huge.py").read_text().splitlines()) == MAX_LINES + 1
+    assert [p.split(":")[0] for p in _size_problems(sources)] == [
+        "calstudy.physics.hidden",
+        "calstudy.physics.huge",
+        "calstudy.physics.long",
+    ]

@@ -16,6 +16,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from calstudy.numerics import delay_roots
 from calstudy.numerics import variant_routes as vr
 from calstudy.numerics.variant_routes import (
     delay_collocation_eigenvalues,
@@ -88,11 +89,11 @@ def test_elimination_gives_lapacks_determinant_and_trace():
     a[0, :, 0] = 0.0  # needs the pivoting: a zero first column
     a[0, :, 0] = [0.0, 0.0, 1e-3, 2.0]
     b = rng.normal(size=(50, 4, 4)) + 1j * rng.normal(size=(50, 4, 4))
-    det, trace = vr._det_and_trace(a, b)
+    det, trace = delay_roots._det_and_trace(a, b)
     assert np.allclose(det, np.linalg.det(a), rtol=1e-12, atol=0)
     assert np.allclose(trace, np.trace(np.linalg.solve(a, b), axis1=-2, axis2=-1), rtol=1e-11, atol=0)
     singular = np.array([[[1.0, 2.0], [2.0, 4.0]]], complex)
-    det0, trace0 = vr._det_and_trace(singular, np.eye(2)[None] + 0j)
+    det0, trace0 = delay_roots._det_and_trace(singular, np.eye(2)[None] + 0j)
     assert det0[0] == 0 and not np.isfinite(trace0[0])
 
 
@@ -102,7 +103,7 @@ def test_quasi_polynomial_determinant_is_that_of_the_first_order_form(variants):
     model = variant_model("two-roller", variants)
     p = model.parameters()
     ds = delay_system(model, p, delay=5.4e-4)  # the free roller's angle is cyclic: k = n - 1
-    mech = vr._Mechanical.of(ds)
+    mech = delay_roots._Mechanical.of(ds)
     assert mech.deficit == (1 if "free-spin" in variants else 0)
     lam = np.array([-30.0 + 200.0j, 150.0 + 1000.0j, -2000.0 + 5000.0j, 40.0])
     det, dlog = mech.log_derivative(np.zeros(lam.size, int), lam)
@@ -129,7 +130,7 @@ def test_root_count_agrees_with_the_collocation_roots(lag):
     lines = np.append(lines[(lines > -1.5 / tau) & (np.diff(re) > 1e-3)], [-1.2 / tau, 1.5 * re.max()])
     assert lines.size >= 5
     for s in lines:
-        assert vr._root_radius(ds, np.array([s]))[0] * 1.1 * tau < 12.0
+        assert delay_roots._root_radius(ds, np.array([s]))[0] * 1.1 * tau < 12.0
         assert float(root_count(ds, s)) == np.count_nonzero(roots.real > s)
 
 

@@ -274,7 +274,7 @@ def test_dynamic_variants_compose_with_a_printed_form(printed):
 
 def test_newton_step_is_zero_on_an_exact_root_and_unchanged_elsewhere() -> None:
     """A batch in which one Δ(λ) is exactly singular (λ on the root) still gives every other root's step."""
-    from calstudy.numerics.variant_routes import _newton_steps
+    from calstudy.numerics.reduced_system import _newton_steps
 
     d = np.array([[[2.0, 0.0], [0.0, 3.0]], [[1.0, 2.0], [2.0, 4.0]]], dtype=complex)  # second: det = 0
     dd = np.array([np.eye(2), np.eye(2)], dtype=complex)

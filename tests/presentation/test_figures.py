@@ -15,7 +15,7 @@ from matplotlib.colors import SymLogNorm, to_hex
 from matplotlib.figure import Figure
 
 from calstudy.data.schema import Axis, SweepSpec, encode_attribute
-from calstudy.presentation import figures, panels, style
+from calstudy.presentation import figures, panels, panels_map, style
 
 FREQS = np.array([17.2, 27.4, 30.6, 185.2])
 
@@ -487,7 +487,7 @@ def test_root_locus_boxes_the_points_where_a_premise_fails():
 def test_colorbar_ticks_keep_their_distance():
     norm = SymLogNorm(linthresh=1e-9, vmin=-10.0, vmax=10.0, base=10)
     for gap in (0.01, 0.05, 0.2):
-        t = panels.colorbar_ticks(norm, gap)
+        t = panels_map.colorbar_ticks(norm, gap)
         pos = np.sort(norm(t))
         assert 0.0 in t and np.all(np.diff(pos) >= gap - 1e-12)
         np.testing.assert_array_equal(t, -t[::-1])  # symmetric

@@ -189,11 +189,11 @@ def test_the_map_boundary_is_found_by_brentq_on_each_grid_line(both_driving) -> 
 def test_a_dense_map_figure_is_rasterised_and_hatches_exactly_the_invalid_cells(both_driving, monkeypatch) -> None:
     from matplotlib.path import Path
 
-    from calstudy.presentation import figures, panels
+    from calstudy.presentation import figures, panels_map
 
     _, _, lin = both_driving
-    monkeypatch.setattr(panels, "DENSE_MAP_CELLS", 10)  # the 9 x 8 map counts as dense
-    monkeypatch.setattr(panels, "MAX_BOUNDARY_DOTS", 5)
+    monkeypatch.setattr(panels_map, "DENSE_MAP_CELLS", 10)  # the 9 x 8 map counts as dense
+    monkeypatch.setattr(panels_map, "MAX_BOUNDARY_DOTS", 5)
     valid = np.random.default_rng(5).random(lin["valid"].shape) > 0.3
     ds = lin.assign(valid=(lin["valid"].dims, valid.astype(np.int8), lin["valid"].attrs))
     ax = figures.stability_map(ds).axes[0]

@@ -1,6 +1,6 @@
 """Every variable and coordinate calstudy stores, declared once: the declaration table.
 
-One idea, the table of stored variables, so longer than most modules: :data:`DATASETS` maps
+One idea: the table of stored variables, so longer than most modules. :data:`DATASETS` maps
 each dataset kind to its declared variables and coordinates (:class:`Variable`: dims, units,
 long_name and a short ``symbol`` for axis labels, e.g. ``"Re λ"``); :data:`KINDS` lists the
 kinds. Variables whose name depends on the study are made by factories: a sweep axis

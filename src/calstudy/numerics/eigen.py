@@ -1,5 +1,9 @@
 """Eigenanalysis of the linearised equations: ``det(λ² M + λ D + K + N) = 0``.
 
+One idea: the eigenanalysis of one linearised pencil — its two routes to the eigenvalues and
+both eigenvectors, the hand-over from one to the other, the finishing pass (numpy or compiled)
+and the result with its derived quantities (:class:`Eigenanalysis`, :class:`EigenTable`).
+
 The first-order pencil ``A x = λ B x`` (:meth:`LinearSystem.first_order`) has
 ``B = diag(I, M)``, trivially invertible, so two routes give the same eigenvalues and
 right and left eigenvectors (``method``):

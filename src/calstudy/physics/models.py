@@ -1,5 +1,10 @@
 """The paper's nip models as nonlinear equations of motion.
 
+One idea: the paper's four nip models — their parameters (Table 1, the premise limits), their
+equations of motion (bearing matrices, nip forces, prestress, regime) and the one decision
+whether a model's nip forces take the compiled route (:meth:`NipModel.takes_compiled_route`,
+asked by :meth:`NipModel.nip_forces` and by :func:`first_order_kernel`).
+
 Each model is written ``M q̈ + D_b q̇ + K_b q = F_0 + Q(q, q̇)`` with the
 bearing matrices ``M, D_b, K_b`` (diagonal), the nip forces ``Q`` (the
 integrals on the right-hand sides of Eqs. (7), (21), (28)) and the prestress

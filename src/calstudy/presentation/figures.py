@@ -45,10 +45,10 @@ from calstudy.presentation.panels import (
     reference_index,
     root_locus_panel,
     split_modes,
-    stability_map_panel,
     sweep_axes,
     sweep_norm,
 )
+from calstudy.presentation.panels_map import stability_map_panel
 from calstudy.presentation.style import MODE_COLORS, mode_color
 
 __all__ = [

@@ -1,5 +1,10 @@
 """The study report as one self-contained HTML page (figures embedded), built from a list of sections.
 
+One idea: the report page's HTML — the page around the sections (title, table of contents,
+style), every section's markup and the figures embedded in it. The Markdown it renders is
+:mod:`calstudy.presentation.markdown` (:func:`markdown_inline` and :func:`markdown_to_html` are
+importable from here too).
+
 Pure: every function takes datasets, bytes and strings and returns HTML text; the
 workflow step reads the inputs and writes the file. This module holds the page's
 structure (sections, tables, figures, embedding); every sentence on it comes from the
@@ -28,7 +33,6 @@ from __future__ import annotations
 
 import base64
 import csv
-import html
 import io
 import math
 import re
@@ -40,6 +44,7 @@ import numpy as np
 import xarray as xr
 
 import calstudy.data  # noqa: F401  (registers the ds.calstudy accessor)
+from calstudy.presentation.markdown import _e, markdown_inline, markdown_to_html
 from calstudy.studies.claims import NOT_JUDGED, NOT_REPRODUCED, PARTLY, REPRODUCED, Claim
 from calstudy.text import claims as claim_text
 from calstudy.text import report as report_text
@@ -148,10 +153,6 @@ figcaption{font-size:.92em;color:#333;margin-top:.4em}
 nav ol{columns:2;font-size:.95em}.small{font-size:.88em;color:#444}details{margin:.5em 0}
 .links a{margin-right:1em}
 """
-
-
-def _e(text: Any) -> str:
-    return html.escape(str(text), quote=True)
 
 
 def _num(value: float, fmt: str, key: str = "") -> str:
@@ -609,118 +610,3 @@ def provenance_section(prov: Provenance) -> Section:
         f"<pre>{_e(prov.config_text)}</pre></details>"
     )
     return Section("provenance", report_text.section_title("provenance"), body)
-
-
-# -- markdown ------------------------------------------------------------------------------------
-
-_INLINE_CODE = re.compile(r"`([^`]+)`")
-
-
-def markdown_inline(text: str) -> str:
-    """Inline Markdown (code, bold, italics, links) as HTML; everything else escaped.
-
-    >>> markdown_inline("**E1**: `a < b`, see [the table](#claims)")
-    '<strong>E1</strong>: <code>a &lt; b</code>, see <a href="#claims">the table</a>'
-    """
-    codes: list[str] = []
-
-    def keep(m: re.Match[str]) -> str:
-        codes.append(f"<code>{_e(m.group(1))}</code>")
-        return f"\x00{len(codes) - 1}\x00"
-
-    text = _INLINE_CODE.sub(keep, text)
-    text = _e(text)
-    text = re.sub(r"\*\*(.+?)\*\*", r"<strong>\1</strong>", text)
-    text = re.sub(r"(?<![\w*])\*(?!\s)(.+?)(?<!\s)\*(?![\w*])", r"<em>\1</em>", text)
-    text = re.sub(r"\[([^\]]+)\]\(([^)\s]+)\)", r'<a href="\2">\1</a>', text)
-    return re.sub(r"\x00(\d+)\x00", lambda m: codes[int(m.group(1))], text)
-
-
-def _table(lines: list[str]) -> str:
-    def cells(line: str) -> list[str]:
-        return [c.strip() for c in line.strip().strip("|").split("|")]
-
-    head = cells(lines[0])
-    body = [cells(x) for x in lines[2:]]
-    return (
-        "<table><thead><tr>"
-        + "".join(f"<th>{markdown_inline(c)}</th>" for c in head)
-        + "</tr></thead><tbody>"
-        + "".join("<tr>" + "".join(f"<td>{markdown_inline(c)}</td>" for c in row) + "</tr>" for row in body)
-        + "</tbody></table>"
-    )
-
-
-def markdown_to_html(markdown: str, *, heading_offset: int = 0) -> str:
-    """Render the markdown the project's documents use: headings, paragraphs, lists, tables, code.
-
-    Supported: ``#`` headings (shifted down by ``heading_offset`` levels), paragraphs,
-    ``-``/``*``/``1.`` list items with indented continuation lines, pipe tables, fenced
-    code blocks, ``---`` rules, and inline code, bold, italics and links. Everything else
-    is escaped text.
-    """
-    lines = markdown.splitlines()
-    out: list[str] = []
-    i = 0
-    para: list[str] = []
-
-    def flush() -> None:
-        if para:
-            out.append(f"<p>{markdown_inline(' '.join(s.strip() for s in para))}</p>")
-            para.clear()
-
-    while i < len(lines):
-        line = lines[i]
-        stripped = line.strip()
-        if stripped.startswith("```"):
-            flush()
-            j = i + 1
-            while j < len(lines) and not lines[j].strip().startswith("```"):
-                j += 1
-            out.append(f"<pre><code>{_e(chr(10).join(lines[i + 1 : j]))}</code></pre>")
-            i = j + 1
-            continue
-        m = re.match(r"^(#{1,6})\s+(.*)$", stripped)
-        if m:
-            flush()
-            level = min(6, len(m.group(1)) + heading_offset)
-            out.append(f"<h{level}>{markdown_inline(m.group(2))}</h{level}>")
-            i += 1
-            continue
-        if re.fullmatch(r"-{3,}|\*{3,}", stripped):
-            flush()
-            out.append("<hr>")
-            i += 1
-            continue
-        if stripped.startswith("|") and i + 1 < len(lines) and re.fullmatch(r"\|?[\s:|-]+\|?", lines[i + 1].strip()):
-            flush()
-            j = i
-            while j < len(lines) and lines[j].strip().startswith("|"):
-                j += 1
-            out.append(_table(lines[i:j]))
-            i = j
-            continue
-        item = re.match(r"^(\s*)([-*]|\d+\.)\s+(.*)$", line)
-        if item and not para:
-            ordered = item.group(2)[0].isdigit()
-            tag = "ol" if ordered else "ul"
-            items: list[str] = []
-            while i < len(lines):
-                it = re.match(r"^(\s*)([-*]|\d+\.)\s+(.*)$", lines[i])
-                if it and (it.group(2)[0].isdigit()) == ordered:
-                    items.append(it.group(3).strip())
-                    i += 1
-                elif items and lines[i].startswith("  ") and lines[i].strip():
-                    items[-1] += " " + lines[i].strip()
-                    i += 1
-                else:
-                    break
-            out.append(f"<{tag}>" + "".join(f"<li>{markdown_inline(t)}</li>" for t in items) + f"</{tag}>")
-            continue
-        if not stripped:
-            flush()
-        else:
-            para.append(line)
-        i += 1
-    flush()
-    return "\n".join(out)

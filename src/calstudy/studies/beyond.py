@@ -67,8 +67,8 @@ from calstudy.numerics.linearization import linearize
 from calstudy.numerics.modal_fit import extract_mode, fit_line, modal_coordinate
 from calstudy.physics.models import NipModel
 from calstudy.physics.parameters import Parameters
+from calstudy.studies.progress import Progress
 from calstudy.studies.simulation import COORDINATES, Run, modal_initial_state, premise_failures, roller_labels, simulate
-from calstudy.studies.verification import Progress
 
 __all__ = [
     "AMPLITUDE_RATIOS",

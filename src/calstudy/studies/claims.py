@@ -1,5 +1,10 @@
 """The paper's statements about Figures 6–8, judged from the stored datasets.
 
+One idea: judging the paper's five statements about Figures 6–8 — the verdicts and their
+reason codes, the criteria (:class:`ClaimSettings`), the readings of a sweep dataset the
+judgements share (its axis, reference point, round-off bound, crossings and validity), and one
+function per statement.
+
 Sec. 3 of the paper says, about the two-roller model at Table 1 values:
 
 1. "higher damping in the bearings has a stabilizing effect" (Figures 6, 7);

@@ -1,5 +1,9 @@
 """Coincident frequencies, Jordan blocks and secular growth in the single-roller models (Sec. 2, Sec. 4).
 
+One idea: the test of the paper's argument about coincident frequencies — locating the
+coincidence, measuring the Jordan block there and the secular growth it causes, and the study's
+dataset of them (:func:`coincidence_dataset`).
+
 The paper's argument after Eq. (11): the linearised single-roller equations (10) and (29),
 
 ``m ẍ + k_x x + k_12 y = 0``,   ``m ÿ + (k_y + k_by r sin α̂0) y = 0``,

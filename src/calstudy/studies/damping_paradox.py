@@ -1,5 +1,9 @@
 """What small damping does to the paper's circulatory systems (issue 10, items 2–3; Sec. 2 after Eq. (11)).
 
+One idea: what small damping does to the paper's circulatory systems — one map code for every
+system, the reference system it is checked on, the paper's single- and two-roller systems, the
+confirmation by simulation, and the study's dataset of them (:func:`damping_study`).
+
 Sec. 2 argues that the single-roller models (Eq. (10), Eq. (29)) are unstable only where the two
 diagonal stiffnesses coincide (a double eigenvalue, a Jordan block), and that "additional small
 coupling of the equations of motion by damping [...] can instantaneously cause instability". For

@@ -1,5 +1,9 @@
 """The hypothesis table (issue 9): which formulation reproduces the paper's Figures 6–8?
 
+One idea: the hypothesis table — the combinations and their names, the three signatures judged
+for one combination (:func:`hypothesis_dataset`), and the ranking of all of them
+(:func:`merge_hypotheses`, :func:`hypothesis_rows`).
+
 A *combination* is the faithful model (``"faithful"``), one variant or a pair of variants of
 :mod:`calstudy.physics.variants` applied to the hypothesis model (default ``two-roller`` at
 Table 1), named by its variants in registry order joined by ``+`` (``"printed-eq13+printed-eq21"``).

@@ -1,6 +1,6 @@
 """The sweep's linear stage: grids, chunked eigenanalysis, the merge with tracked modes and critical values.
 
-One idea, the linear stage of a declared sweep, so longer than most modules. A sweep is
+One idea: the linear stage of a declared sweep, so longer than most modules. A sweep is
 declared (in ``config/*.yaml``), not coded: a model, base parameters, and one or two axes, each
 setting one or several parameter keys (absolute values, or factors on the base values;
 :mod:`calstudy.data.axes`). The pipeline's stages map onto these functions:

@@ -188,7 +188,7 @@ def sweep_figure(ds: xr.Dataset, *, side_panel_above_hz: float = 100.0) -> Figur
 def stability_map(ds: xr.Dataset) -> Figure:
     """Largest growth rate over a 2-D sweep with the traced stability boundary.
 
-    One :func:`~calstudy.presentation.panels.stability_map_panel` with its colour bar.
+    One :func:`~calstudy.presentation.panels_map.stability_map_panel` with its colour bar.
     """
     fig = style.new_figure(style.FIGURE_SIZES["stability_map"])
     ax = fig.add_subplot(1, 1, 1)

@@ -6,6 +6,7 @@ sweeps:
     axes:
       - {name: d_scale, keys: [d1x, d1y, d2x, d2y], relative: true, long_name: "bearing damping d/d0", units: "1",
          spacing: linear, start: 0.0, stop: 4.0, num: 17}
+    chunks: 2                       # CI runs the chunked linear stage too: the merge must equal the whole
   bedding:
     axes:
       - {name: kby_scale, keys: [kby], relative: true, long_name: "paper bedding stiffness k_by/k_by0", units: "1",
@@ -62,6 +63,7 @@ sweeps:
          spacing: linear, start: 0.3, stop: 1.5, num: 13}
       - {name: kby_scale, keys: [kby], relative: true, long_name: "k_by/k_by0", units: "1",
          spacing: log, start: 1.0e-3, stop: 1.0, num: 9}
+    chunks: 3                       # a stability map split by rows
 
 verification:
   sweep_ends: false

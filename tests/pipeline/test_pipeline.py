@@ -287,7 +287,9 @@ def test_target_asks_for_every_output_of_the_dag(ci_study):
     """Every non-temporary file the DAG produces (``snakemake --summary``) is an input of the target ``reports``."""
     summary = ci_study.snakemake("--summary", "reports", "--configfile", "config/ci.yaml")
     assert summary.returncode == 0, summary.stderr[-3000:]
-    produced = {line.split("\t")[0] for line in summary.stdout.splitlines()[1:] if "\t" in line}
+    rows = [line.split("\t") for line in summary.stdout.splitlines()[1:] if "\t" in line]
+    produced = {row[0] for row in rows if row[4] != "removed temp file"}
+    assert any(row[4] == "removed temp file" for row in rows), "the ci study has temporary outputs (chunks)"
     assert len(produced) > 50 and "reports/index.html" in produced
     forced = ci_study.snakemake("-n", "-R", "reports", "reports", "--configfile", "config/ci.yaml")
     asked = set(_dry_run_jobs(forced.stdout)["reports"])
@@ -441,8 +443,12 @@ def test_chunked_sweep_dry_run_with_the_slurm_profile(tmp_path):
     assert proc.returncode == 0, proc.stderr[-3000:]
     out = proc.stdout + proc.stderr
     counts = job_counts(out)
-    sweeps = len(expected_config()["sweeps"])
-    assert counts["linear_chunk"] == 4 * sweeps and counts["linear"] == sweeps and counts["grid"] == sweeps
+    entries = expected_config()["sweeps"]
+    sweeps = len(entries)
+    own = {name: entry["chunks"] for name, entry in entries.items() if entry.get("chunks") is not None}
+    chunks = sum(own.get(name, 4) for name in entries)  # a sweep's own chunks win over the global 4
+    assert own and chunks != 4 * sweeps
+    assert counts["linear_chunk"] == chunks and counts["linear"] == sweeps and counts["grid"] == sweeps
     assert "slurm_partition=compute" in out and "mem_mb=4000" in out  # the profile's per-rule resources
 
 

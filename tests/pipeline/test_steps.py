@@ -38,9 +38,13 @@ from tests.repository import REPO
 STEPS_DIR = REPO / "src" / "calstudy" / "pipeline" / "steps"
 RULES_DIR = REPO / "workflow" / "rules"
 
-#: Steps whose outputs are temporary parts of another step's: their history names that step's
-#: command (``Step.replay``), replayed there; or a step the ci study does not run (one chunk per sweep).
+#: Steps whose outputs are temporary parts of another step's, replayed by that step's command: a
+#: verification batch's or refinement round's history names the whole verification (``Step.replay``);
+#: a sweep's chunks (config/ci.yaml chunks two sweeps) are merged by ``linear``, whose history is the
+#: command that computes the whole sweep at once — so its replay checks that the merge changes no number.
 NOT_REPLAYED = {"verification_batch": "verify", "verification_refine": "verify", "linear_chunk": "linear"}
+#: Steps whose every command is replayed, not one per rule: each sweep's linear stage, chunked or not (cheap).
+REPLAY_EVERY = {"linear"}
 
 
 def _rules() -> dict[str, str]:
@@ -258,7 +262,7 @@ def _replayed(commands: dict[str, list[Path]], name: str) -> dict[str, list[Path
     for command in sorted(c for c in commands if shlex.split(c)[2] == name):
         args = _parser(step).parse_args(shlex.split(command)[3:])
         key = tuple(str(getattr(args, s.name)) for s in step.slots if s.source == "param" and s.in_command)
-        chosen.setdefault(key, command)
+        chosen.setdefault((command,) if name in REPLAY_EVERY else key, command)
     return {c: commands[c] for c in chosen.values()}
 
 

@@ -35,7 +35,7 @@ import json
 import os
 import shlex
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from types import SimpleNamespace
 from typing import Any, Literal
 
@@ -161,7 +161,11 @@ class Step:
     settings_as: str | None = None
     uses_config: bool = False
     replay: Callable[[Mapping[str, Any]], tuple[Step, Mapping[str, Any]]] | None = None
-    module: str = field(default="", compare=False)
+
+    @property
+    def module(self) -> str:
+        """The step's module (a step's name is its module's)."""
+        return f"calstudy.pipeline.steps.{self.name}"
 
     @property
     def reads_config(self) -> bool:
@@ -209,6 +213,11 @@ def settings_of(step: Step, study: Any, values: Mapping[str, Any]) -> dict[str, 
     return json.loads(settings_json(step, study, step.wildcard_values(values)))
 
 
+def as_json(settings: Mapping[str, Any]) -> str:
+    """Settings as canonical JSON (sorted keys): equal content, equal string."""
+    return json.dumps(settings, sort_keys=True)
+
+
 def settings_function(step: Step) -> Callable[..., Mapping[str, Any]]:
     """The :mod:`calstudy.pipeline.settings` function the step names.
 
@@ -228,7 +237,7 @@ def settings_json(step: Step, study: Any, wildcards: Mapping[str, Any]) -> str:
     kwargs = {k: v for k, v in wildcards.items() if k in names}
     if "plan" in names:
         kwargs["plan"] = study.plan
-    return json.dumps(function(study.config, **kwargs), sort_keys=True)
+    return as_json(function(study.config, **kwargs))
 
 
 def command(step: Step, values: Mapping[str, Any], *, configfiles: Sequence[str] = ()) -> str:
@@ -335,12 +344,12 @@ def rule_params(step: Step, study: Any, digest: str) -> dict[str, Any]:
     """
     # the module, not the bare name: a param that is a prefix of an output path ("report" of
     # "reports/index.html") is a lint finding
-    params: dict[str, Any] = {"step": step.module or f"calstudy.pipeline.steps.{step.name}", "code": digest}
+    params: dict[str, Any] = {"step": step.module, "code": digest}
     if step.settings is not None:
-        names = [(s.name, s.snakemake_key, s.type) for s in step.slots if s.source == "wildcard"]
+        slots = [s for s in step.slots if s.source == "wildcard"]
 
         def settings(wildcards: Any) -> str:
-            return settings_json(step, study, {name: type_(wildcards[key]) for name, key, type_ in names})
+            return settings_json(step, study, {s.name: _convert(s, wildcards[s.snakemake_key]) for s in slots})
 
         params["settings"] = settings
     return params

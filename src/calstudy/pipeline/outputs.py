@@ -99,10 +99,9 @@ def write_figure(
 def figure_command(data: bytes) -> str | None:
     """The command stored by :func:`write_figure` in a PNG's or an SVG's bytes (None if there is none)."""
     if data.startswith(b"\x89PNG"):
-        for key, value in png_text(data).items():
-            if key == PNG_COMMAND_KEY:
-                return value
-        return None
+        from PIL import Image  # matplotlib's own dependency
+
+        return Image.open(io.BytesIO(data)).text.get(PNG_COMMAND_KEY)
     match = re.search(rb"<dc:description>(.*?)</dc:description>", data, re.S)
     if not match:
         return None
@@ -110,23 +109,6 @@ def figure_command(data: bytes) -> str | None:
 
     text = html.unescape(match.group(1).decode())
     return text.split(_REGENERATE, 1)[1] if _REGENERATE in text else None
-
-
-def png_text(data: bytes) -> dict[str, str]:
-    """The ``tEXt`` entries of a PNG file's bytes."""
-    import struct
-
-    out: dict[str, str] = {}
-    pos = 8
-    while pos + 8 <= len(data):
-        (length,) = struct.unpack(">I", data[pos : pos + 4])
-        kind = data[pos + 4 : pos + 8]
-        body = data[pos + 8 : pos + 8 + length]
-        if kind == b"tEXt" and b"\0" in body:
-            key, value = body.split(b"\0", 1)
-            out[key.decode("latin-1")] = value.decode("latin-1")
-        pos += 12 + length
-    return out
 
 
 def output_command(path: str | os.PathLike[str]) -> str | None:

@@ -21,7 +21,7 @@ import yaml
 from calstudy import __version__
 from calstudy.data.netcdf import config_sha256, package_versions, read_dataset
 from calstudy.physics.models import MODELS
-from calstudy.pipeline.provenance import display
+from calstudy.pipeline.provenance import configfile_args
 from calstudy.presentation.report import (
     Provenance,
     Section,
@@ -224,9 +224,8 @@ def build_page(
 
     map_items = [sweep_item("stability_map", name, p) for p, name in zip(maps, figs["stability_maps"], strict=True)]
     locus_items = [sweep_item("sweep", name, p) for p, name in zip(root_loci, figs["root_loci"], strict=True)]
-    configfile_args = [a for f in cli_configfiles for a in ("--configfile", display(f))]
     # the target first: --configfile takes several files and would read it as one
-    snakemake_cmd = shlex.join(["snakemake", "reports", "-j2", *configfile_args])
+    snakemake_cmd = shlex.join(["snakemake", "reports", "-j2", *configfile_args(cli_configfiles)])
     rows = [_dataset_row(p) for p in [*nominal, *grids, *linear]]
     claims_nominal = nominals[claims_cfg["nominal_model"]]
     hypotheses_md = Path(extras["hypotheses"]).read_text() if "hypotheses" in extras else ""

@@ -13,12 +13,10 @@ source digest does not include it.
 
 from __future__ import annotations
 
-import json
 from collections.abc import Mapping
 from typing import Any
 
 __all__ = [
-    "as_json",
     "beyond",
     "beyond_summary",
     "coincidence",
@@ -39,11 +37,6 @@ __all__ = [
 ]
 
 Config = Mapping[str, Any]
-
-
-def as_json(settings: Mapping[str, Any]) -> str:
-    """The settings as a canonical JSON string (sorted keys): equal content, equal string."""
-    return json.dumps(settings, sort_keys=True)
 
 
 def grid(config: Config, sweep: str) -> dict[str, Any]:

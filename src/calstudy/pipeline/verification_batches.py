@@ -10,7 +10,7 @@ import math
 from collections.abc import Mapping, Sequence
 from typing import Any
 
-__all__ = ["BATCH_CASES", "SLOTS", "batch_cases", "batch_count"]
+__all__ = ["BATCH_CASES", "SLOTS", "batch_cases", "batch_count", "by_round"]
 
 #: Cases per verification batch job (at most): a batch of a few cases keeps the per-call cost of the
 #: right-hand side low and leaves jobs for both cores.
@@ -37,3 +37,12 @@ def batch_cases(cases: Sequence[str] | Mapping[str, Any], index: int, count: int
     size, extra = divmod(len(names), count)
     start = index * size + min(index, extra)
     return names[start : start + size + (index < extra)]
+
+
+def by_round(folders: Sequence[str]) -> list[list[str]]:
+    """The refinement jobs' folders, given round by round and slot by slot (as the rules list them), one list per round.
+
+    >>> by_round(["r1s0", "r1s1", "r2s0", "r2s1"])
+    [['r1s0', 'r1s1'], ['r2s0', 'r2s1']]
+    """
+    return [list(folders[i : i + len(SLOTS)]) for i in range(0, len(folders), len(SLOTS))]

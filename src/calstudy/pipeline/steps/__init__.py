@@ -39,5 +39,4 @@ def declared(name: str) -> Step:
     step = module.STEP
     if step.name != name:
         raise ValueError(f"{module.__name__}.STEP is named {step.name!r}: a step's name is its module's")
-    object.__setattr__(step, "module", module.__name__)
     return step

@@ -11,7 +11,7 @@ from collections.abc import Mapping, Sequence
 from calstudy.pipeline.declaration import Step, input_, output, wildcard
 from calstudy.pipeline.provenance import Provenance
 from calstudy.pipeline.steps.verify import whole_verification
-from calstudy.pipeline.verification_batches import SLOTS
+from calstudy.pipeline.verification_batches import SLOTS, by_round
 
 STEP = Step(
     "verification_refine",
@@ -55,7 +55,7 @@ def run(
         round_index=round_index,
         slot=slot,
         tables=tables,
-        earlier=[list(earlier[i : i + len(SLOTS)]) for i in range(0, len(earlier), len(SLOTS))],
+        earlier=by_round(earlier),
         trajectories=trajectories,
         provenance=provenance,
     )

@@ -14,9 +14,10 @@ from typing import Any
 
 from calstudy.pipeline.declaration import Step, input_, output, wildcard
 from calstudy.pipeline.provenance import Provenance
-from calstudy.pipeline.verification_batches import SLOTS
+from calstudy.pipeline.verification_batches import by_round
 
 __all__ = ["STEP", "run", "whole_verification"]
+
 
 def whole_verification(values: Mapping[str, Any]) -> tuple[Step, dict[str, Any]]:
     """The stand-alone command that writes a model's whole table and trajectory folder (the parts' history)."""
@@ -64,7 +65,12 @@ def run(
     if not tables:  # stand-alone, or a model of one batch: the whole verification (refinement included) here
         jobs.verify_whole(**settings, output=output, trajectories=trajectories, provenance=provenance)
         return
-    by_round = [list(rounds[i : i + len(SLOTS)]) for i in range(0, len(rounds), len(SLOTS))]
     jobs.merge(
-        **settings, tables=tables, parts=parts, rounds=by_round, output=output, trajectories=trajectories, provenance=provenance
+        **settings,
+        tables=tables,
+        parts=parts,
+        rounds=by_round(rounds),
+        output=output,
+        trajectories=trajectories,
+        provenance=provenance,
     )
